@@ -1,0 +1,9 @@
+# The edges: files today; DDS, capture files and device protocols as they come.
+add_library(monorail_adapters
+  src/csv.cpp
+  src/imu_csv.cpp
+  src/line_reader.cpp
+  src/nav_csv.cpp
+)
+target_include_directories(monorail_adapters PUBLIC include)
+target_link_libraries(monorail_adapters PUBLIC monorail_core)

@@ -1,0 +1,102 @@
+#include "monorail/adapters/imu_csv.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace monorail::adapters {
+
+namespace {
+constexpr std::size_t kImuColumns = 7;
+constexpr std::array<const char*, kImuColumns> kImuColumnNames{
+    "t", "dtheta_x", "dtheta_y", "dtheta_z", "dv_x", "dv_y", "dv_z"};
+/// Times beyond this many seconds do not fit in int64 nanoseconds (the message says 9.2e9).
+constexpr double kMaxTime_s = 9.2e9;
+}  // namespace
+
+core::Result<ImuCsvReader> ImuCsvReader::open(const std::string& path) {
+  core::Result<LineReader> lines = LineReader::open(path);
+  if (!lines) {
+    return lines.error();
+  }
+  ImuCsvReader reader(std::move(lines).value());
+  std::string_view line;
+  while (reader.lines_.next(line)) {
+    if (isBlankOrComment(line)) {
+      continue;
+    }
+    if (line != kImuCsvHeader) {
+      return core::Error{reader.where() + ": expected the header '" + kImuCsvHeader + "', got " +
+                         quoteField(line)};
+    }
+    return reader;
+  }
+  if (!reader.lines_.readError().empty()) {
+    return core::Error{reader.lines_.readError()};
+  }
+  return core::Error{path + ": empty file; expected the header '" + kImuCsvHeader + "'"};
+}
+
+std::string ImuCsvReader::where() const {
+  return lines_.path() + ":" + std::to_string(lines_.lineNumber());
+}
+
+core::Result<std::optional<core::ImuSample>> ImuCsvReader::next() {
+  std::string_view line;
+  while (lines_.next(line)) {
+    if (isBlankOrComment(line)) {
+      continue;
+    }
+    std::array<std::string_view, kImuColumns> fields;
+    const std::size_t count = splitFields(line, fields);
+    if (count != kImuColumns) {
+      return core::Error{where() + ": expected " + std::to_string(kImuColumns) +
+                         " comma-separated fields, got " + std::to_string(count)};
+    }
+    std::array<double, kImuColumns> values{};
+    for (std::size_t i = 0; i < kImuColumns; ++i) {
+      const std::optional<double> value = parseFiniteDouble(fields[i]);
+      if (!value) {
+        return core::Error{where() + ": column " + std::to_string(i + 1) + " (" +
+                           kImuColumnNames[i] + "): expected a finite number, got " +
+                           quoteField(fields[i])};
+      }
+      values[i] = *value;
+    }
+    if (std::abs(values[0]) > kMaxTime_s) {
+      return core::Error{where() + ": column 1 (t): expected a time within +-9.2e9 s, got " +
+                         quoteField(fields[0])};
+    }
+    core::ImuSample sample;
+    sample.t_ns = std::llround(values[0] * core::kNanosecondsPerSecond);
+    sample.dtheta_b = {values[1], values[2], values[3]};
+    sample.dv_b = {values[4], values[5], values[6]};
+    return std::optional<core::ImuSample>(sample);
+  }
+  if (!lines_.readError().empty()) {
+    return core::Error{lines_.readError()};
+  }
+  return std::optional<core::ImuSample>();
+}
+
+core::Result<ImuCsvWriter> ImuCsvWriter::create(const std::string& path) {
+  auto file = CsvFileWriter::create(path, kImuCsvHeader);
+  if (!file) {
+    return file.error();
+  }
+  return ImuCsvWriter(std::move(file).value());
+}
+
+void ImuCsvWriter::write(const core::ImuSample& sample) {
+  std::string& row = file_->row();
+  appendSecondsFromNanoseconds(row, sample.t_ns);
+  for (const Eigen::Vector3d* vector : {&sample.dtheta_b, &sample.dv_b}) {
+    for (int axis = 0; axis < 3; ++axis) {
+      row.push_back(',');
+      appendDouble(row, (*vector)(axis));
+    }
+  }
+  file_->endRow();
+}
+
+}  // namespace monorail::adapters

@@ -1,0 +1,122 @@
+#include "monorail/adapters/nav_csv.hpp"
+
+#include <array>
+#include <cmath>
+#include <numbers>
+
+namespace monorail::adapters {
+
+namespace {
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+void appendFields(std::string& row, std::initializer_list<double> values) {
+  for (const double value : values) {
+    row.push_back(',');
+    appendDouble(row, value);
+  }
+}
+
+void appendTimeAndAttitude(std::string& row, std::int64_t t_ns, const Eigen::Quaterniond& q) {
+  appendSecondsFromNanoseconds(row, t_ns);
+  appendFields(row, {q.w(), q.x(), q.y(), q.z()});
+}
+
+}  // namespace
+
+core::Result<NavCsvWriter> NavCsvWriter::create(const std::string& path, const char* header) {
+  auto file = CsvFileWriter::create(path, header);
+  if (!file) {
+    return file.error();
+  }
+  return NavCsvWriter(std::move(file).value());
+}
+
+core::Result<NavCsvWriter> NavCsvWriter::createEarth(const std::string& path) {
+  return create(path, kEarthNavCsvHeader);
+}
+
+core::Result<NavCsvWriter> NavCsvWriter::createInertial(const std::string& path) {
+  return create(path, kInertialNavCsvHeader);
+}
+
+void NavCsvWriter::write(const core::EarthNavState& state) {
+  std::string& row = file_->row();
+  appendTimeAndAttitude(row, state.t_ns, state.q_nb);
+  appendFields(row, {state.v_n.x(), state.v_n.y(), state.v_n.z(),
+                     state.position.lat_rad * kDegPerRad, state.position.lon_rad * kDegPerRad,
+                     state.position.h_m});
+  file_->endRow();
+}
+
+void NavCsvWriter::write(const core::InertialNavState& state) {
+  std::string& row = file_->row();
+  appendTimeAndAttitude(row, state.t_ns, state.q_ib);
+  appendFields(row, {state.v_i.x(), state.v_i.y(), state.v_i.z(), state.p_i.x(), state.p_i.y(),
+                     state.p_i.z()});
+  file_->endRow();
+}
+
+core::Result<NavCsvReader> NavCsvReader::open(const std::string& path) {
+  core::Result<LineReader> lines = LineReader::open(path);
+  if (!lines) {
+    return lines.error();
+  }
+  LineReader reader = std::move(lines).value();
+  std::string_view line;
+  while (reader.next(line)) {
+    if (isBlankOrComment(line)) {
+      continue;
+    }
+    if (line == kEarthNavCsvHeader) {
+      return NavCsvReader(std::move(reader), Frame::kEarth);
+    }
+    if (line == kInertialNavCsvHeader) {
+      return NavCsvReader(std::move(reader), Frame::kInertial);
+    }
+    return core::Error{path + ":" + std::to_string(reader.lineNumber()) + ": expected the header '" +
+                       kEarthNavCsvHeader + "' or '" + kInertialNavCsvHeader + "', got " +
+                       quoteField(line)};
+  }
+  return core::Error{path + ": empty file; expected a navigation header"};
+}
+
+std::string NavCsvReader::where() const {
+  return lines_.path() + ":" + std::to_string(lines_.lineNumber());
+}
+
+core::Result<std::optional<NavCsvReader::Row>> NavCsvReader::next() {
+  constexpr std::size_t kColumns = 11;
+  std::string_view line;
+  while (lines_.next(line)) {
+    if (isBlankOrComment(line)) {
+      continue;
+    }
+    std::array<std::string_view, kColumns> fields;
+    const std::size_t count = splitFields(line, fields);
+    if (count != kColumns) {
+      return core::Error{where() + ": expected " + std::to_string(kColumns) +
+                         " comma-separated fields, got " + std::to_string(count)};
+    }
+    std::array<double, kColumns> values{};
+    for (std::size_t i = 0; i < kColumns; ++i) {
+      const std::optional<double> value = parseFiniteDouble(fields[i]);
+      if (!value) {
+        return core::Error{where() + ": column " + std::to_string(i + 1) +
+                           ": expected a finite number, got " + quoteField(fields[i])};
+      }
+      values[i] = *value;
+    }
+    Row row;
+    row.t_ns = std::llround(values[0] * core::kNanosecondsPerSecond);
+    row.q_nb = Eigen::Quaterniond(values[1], values[2], values[3], values[4]);
+    row.velocity = {values[5], values[6], values[7]};
+    row.position = {values[8], values[9], values[10]};
+    return std::optional<Row>(row);
+  }
+  if (!lines_.readError().empty()) {
+    return core::Error{lines_.readError()};
+  }
+  return std::optional<Row>();
+}
+
+}  // namespace monorail::adapters

@@ -1,0 +1,25 @@
+# The numerics. Eigen and the C++ standard library only: no DDS, files or logging.
+add_library(monorail_core
+  src/alignment.cpp
+  src/classical_motion.cpp
+  src/earth.cpp
+  src/imu_calibration.cpp
+  src/imu_error_model.cpp
+  src/imu_sample_checker.cpp
+  src/rotation.cpp
+  src/strapdown.cpp
+)
+target_include_directories(monorail_core PUBLIC include)
+target_link_libraries(monorail_core PUBLIC Eigen3::Eigen)
+
+# Enforce the layout rule: any include that is neither Eigen, the standard library nor core
+# itself stops the configure step, so a stray DDS or logging header never slips in.
+file(GLOB_RECURSE core_sources CONFIGURE_DEPENDS include/*.hpp src/*.cpp)
+foreach(source IN LISTS core_sources)
+  file(STRINGS "${source}" includes REGEX "^[ \t]*#[ \t]*include")
+  foreach(line IN LISTS includes)
+    if(NOT line MATCHES "#[ \t]*include[ \t]*(<Eigen/[A-Za-z]+>|<[a-z_]+>|\"monorail/core/[a-z_]+\\.hpp\")")
+      message(FATAL_ERROR "core/ may include only Eigen, the standard library and core: ${source}: ${line}")
+    endif()
+  endforeach()
+endforeach()

@@ -1,0 +1,58 @@
+#pragma once
+// Stationary alignment: analytic coarse alignment from gravity and Earth rate, then a fine
+// alignment by a Kalman filter on zero-velocity measurements (gyrocompassing).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <span>
+
+#include "monorail/core/earth.hpp"
+#include "monorail/core/imu_calibration.hpp"
+#include "monorail/core/imu_sample.hpp"
+#include "monorail/core/result.hpp"
+#include "monorail/core/strapdown.hpp"
+
+namespace monorail::core {
+
+struct AlignmentConfig {
+  Geodetic position;                      ///< known position of the stand
+  int subsamples = 4;                     ///< N of the strapdown during fine alignment
+  double gyro_noise_radps = 2.4e-8;       ///< per-sample white rate noise, 1 sigma (0.005 deg/h)
+  double accel_noise_mps2 = 2.9e-4;       ///< per-sample white specific-force noise (30 micro-g)
+  double gyro_bias_sigma_radps = 1.0e-7;  ///< prior 1 sigma of the gyro bias (0.02 deg/h)
+  /// Prior 1 sigma of the accelerometer bias (30 micro-g, the paper's specification). Keep it
+  /// near the sensor's specification: horizontal bias and tilt are one unobservable combination,
+  /// and with a prior over three times the true bias the filter was measured to trade tilt for
+  /// bias (7e-5 rad tilt error against a 3.8e-5 rad limit).
+  double accel_bias_sigma_mps2 = 2.9e-4;
+  /// 1 sigma of the zero-velocity measurement: the stand is still but the cab may sway a
+  /// little on its suspension.
+  double zero_velocity_sigma_mps = 1.0e-3;
+  double initial_tilt_sigma_rad = 1.0e-3;     ///< of the coarse solution
+  double initial_heading_sigma_rad = 2.0e-2;  ///< of the coarse solution
+};
+
+struct AlignmentResult {
+  EarthNavState state;                 ///< at the end of the window, velocity zero
+  Eigen::Quaterniond coarse_q_nb;      ///< the analytic solution the fine alignment began from
+  ImuCalibration estimated_biases;     ///< observable bias components found by the filter
+  Eigen::Matrix3d attitude_covariance = Eigen::Matrix3d::Zero();  ///< rad^2, n frame
+  std::size_t samples_used = 0;        ///< the window's samples the state has integrated
+};
+
+/// q_nb from mean specific force and body rate of a still IMU at a latitude (the TRIAD /
+/// double-vector method, gravity as the exact vector).
+Eigen::Quaterniond coarseAlignment(const Eigen::Vector3d& mean_f_b,
+                                   const Eigen::Vector3d& mean_omega_ib_b, double lat_rad);
+
+/// Refines `initial_q_nb` over the window (sample times increasing, the vehicle still) and
+/// returns the state at its end.
+Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
+                                      const Eigen::Quaterniond& initial_q_nb,
+                                      const AlignmentConfig& config);
+
+/// Coarse alignment on the whole window, then fine alignment over it.
+Result<AlignmentResult> alignStationary(std::span<const ImuSample> window,
+                                        const AlignmentConfig& config);
+
+}  // namespace monorail::core

@@ -1,0 +1,50 @@
+#pragma once
+// WGS-84 Earth model in the local-level East-North-Up navigation frame.
+#include <Eigen/Core>
+
+namespace monorail::core {
+
+/// Geodetic position on the WGS-84 ellipsoid.
+struct Geodetic {
+  double lat_rad = 0.0;  ///< geodetic latitude, rad, north positive
+  double lon_rad = 0.0;  ///< longitude, rad, east positive
+  double h_m = 0.0;      ///< height above the ellipsoid, m
+};
+
+namespace wgs84 {
+inline constexpr double kSemiMajorAxis_m = 6378137.0;
+inline constexpr double kFlattening = 1.0 / 298.257223563;
+inline constexpr double kEccentricitySquared = kFlattening * (2.0 - kFlattening);
+inline constexpr double kEarthRate_radps = 7.292115e-5;
+/// Normal gravity on the equator and Somigliana's constant k = (b*gamma_p)/(a*gamma_e) - 1
+/// (NIMA TR8350.2, 3rd ed., eq. 4-1).
+inline constexpr double kEquatorialGravity_mps2 = 9.7803253359;
+inline constexpr double kSomiglianaConstant = 0.00193185265241;
+/// m = omega^2 a^2 b / GM, used in the height correction of normal gravity (TR8350.2 eq. 4-3).
+inline constexpr double kGravityRatioM = 0.00344978650684;
+}  // namespace wgs84
+
+/// Meridian radius of curvature R_M, m.
+double meridianRadius_m(double lat_rad);
+/// Prime-vertical radius of curvature R_N, m.
+double primeVerticalRadius_m(double lat_rad);
+/// Normal gravity magnitude at latitude and height: Somigliana's formula with the second-order
+/// height correction of TR8350.2 eq. 4-3.
+double normalGravity_mps2(double lat_rad, double h_m);
+
+/// The Earth-dependent quantities of one strapdown update, in the n frame (ENU).
+struct EarthQuantities {
+  double meridian_radius_m = 0.0;       ///< R_M
+  double prime_vertical_radius_m = 0.0; ///< R_N
+  Eigen::Vector3d omega_ie_n = Eigen::Vector3d::Zero();  ///< Earth rate, rad/s
+  Eigen::Vector3d omega_en_n = Eigen::Vector3d::Zero();  ///< transport rate, rad/s
+  Eigen::Vector3d g_n = Eigen::Vector3d::Zero();         ///< normal gravity vector, m/s^2
+  Eigen::Vector3d omegaIn_n() const { return omega_ie_n + omega_en_n; }
+};
+
+EarthQuantities earthQuantities(const Geodetic& position, const Eigen::Vector3d& v_n);
+
+/// Rate of change of latitude, longitude and height for a velocity in ENU.
+Eigen::Vector3d geodeticRate(const Geodetic& position, const Eigen::Vector3d& v_n);
+
+}  // namespace monorail::core

@@ -1,0 +1,10 @@
+find_package(CLI11 2.1 CONFIG REQUIRED)
+
+# The offline tool. CLI11 is confined to main.cpp: it is a heavy header.
+add_executable(monorail
+  main.cpp
+  compare_command.cpp
+  sins_command.cpp
+  synth_command.cpp
+)
+target_link_libraries(monorail PRIVATE monorail_adapters CLI11::CLI11)

@@ -1,0 +1,77 @@
+// monorail: the offline tool. Subcommands: sins, synth, compare.
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+
+namespace {
+
+using monorail::tool::kExitBadInput;
+
+void addSins(CLI::App& app, monorail::tool::SinsOptions& options) {
+  CLI::App* sins = app.add_subcommand("sins", "Strapdown navigation of an IMU file");
+  sins->add_option("--imu", options.imu_path, "IMU increments (CSV)")->required();
+  sins->add_option("--subsamples", options.subsamples, "sub-samples per update, 1..6")
+      ->required()
+      ->check(CLI::Range(1, 6));
+  sins->add_option("--frame", options.frame, "earth or inertial")
+      ->required()
+      ->check(CLI::IsMember({"earth", "inertial"}));
+  sins->add_option("--init-quat", options.init_quat, "initial q_nb: w,x,y,z")->delimiter(',');
+  sins->add_option("--init-lla", options.init_lla, "initial lat_deg,lon_deg,h_m (earth)")
+      ->delimiter(',');
+  sins->add_option("--init-vel", options.init_vel, "initial velocity, m/s")->delimiter(',');
+  auto* align = sins->add_option("--align", options.align_s,
+                                 "align on the first SECONDS, standing still (earth)");
+  sins->get_option("--init-quat")->excludes(align);
+  sins->add_option("--out", options.out_path, "navigation output (CSV)")->required();
+}
+
+void addSynth(CLI::App& app, monorail::tool::SynthOptions& options) {
+  CLI::App* synth = app.add_subcommand("synth", "Exact IMU increments and truth of a motion");
+  synth->add_option("--motion", options.motion, "stationary, eastward or coning")
+      ->required()
+      ->check(CLI::IsMember({"stationary", "eastward", "coning"}));
+  synth->add_option("--seconds", options.seconds, "duration, s")->check(CLI::Range(1e-3, 1e6));
+  synth->add_option("--rate", options.rate_hz, "sample rate, Hz")->check(CLI::Range(1.0, 10000.0));
+  synth->add_option("--lla", options.lla, "lat_deg,lon_deg,h_m")->delimiter(',');
+  synth->add_option("--attitude", options.attitude_deg, "roll,pitch,yaw in deg (stationary)")
+      ->delimiter(',');
+  synth->add_option("--speed", options.speed_mps, "eastward speed, m/s")->check(CLI::Range(-50.0, 50.0));
+  synth->add_option("--cone-angle", options.cone_half_angle_deg, "coning half-angle, deg")
+      ->check(CLI::Range(0.0, 45.0));
+  synth->add_option("--cone-frequency", options.cone_frequency_hz, "coning frequency, Hz")
+      ->check(CLI::Range(0.0, 100.0));
+  synth->add_option("--errors", options.errors, "sensor errors: none or paper-fog")
+      ->check(CLI::IsMember({"none", "paper-fog"}));
+  synth->add_option("--seed", options.seed, "random seed of the sensor noise");
+  synth->add_option("--imu-out", options.imu_path, "IMU increments (CSV)")->required();
+  synth->add_option("--truth-out", options.truth_path, "truth at every sample (NAV CSV)")->required();
+}
+
+void addCompare(CLI::App& app, monorail::tool::CompareOptions& options) {
+  CLI::App* compare = app.add_subcommand("compare", "Errors of a navigation file against truth");
+  compare->add_option("--nav", options.nav_path, "navigation (NAV CSV)")->required();
+  compare->add_option("--truth", options.truth_path, "truth (NAV CSV)")->required();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"monorail: offline navigation tools of monorail-nav"};
+  app.require_subcommand(1);
+  monorail::tool::SinsOptions sins;
+  monorail::tool::SynthOptions synth;
+  monorail::tool::CompareOptions compare;
+  addSins(app, sins);
+  addSynth(app, synth);
+  addCompare(app, compare);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // Help is a "parse error" with exit code 0; every real one exits with kExitBadInput.
+    return app.exit(error) == 0 ? 0 : kExitBadInput;
+  }
+  if (app.got_subcommand("sins")) return monorail::tool::runSins(sins);
+  if (app.got_subcommand("synth")) return monorail::tool::runSynth(synth);
+  return monorail::tool::runCompare(compare);
+}

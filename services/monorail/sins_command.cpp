@@ -1,0 +1,248 @@
+// `monorail sins`: IMU file to navigation file, optionally aligning first.
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "commands.hpp"
+#include "monorail/adapters/imu_csv.hpp"
+#include "monorail/adapters/nav_csv.hpp"
+#include "monorail/core/alignment.hpp"
+#include "monorail/core/imu_sample_checker.hpp"
+#include "monorail/core/strapdown.hpp"
+
+namespace monorail::tool {
+
+namespace {
+
+using core::Error;
+using core::Result;
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+constexpr double kUnitNormTolerance = 1e-6;
+
+/// Checked samples from the IMU file: each is parsed, then judged by the sample checker.
+class CheckedImuStream {
+ public:
+  explicit CheckedImuStream(adapters::ImuCsvReader reader) : reader_(std::move(reader)) {}
+
+  Result<std::optional<core::ImuSample>> next() {
+    auto sample = reader_.next();
+    if (!sample || !sample.value()) {
+      return sample;
+    }
+    if (const auto rejection = checker_.check(*sample.value())) {
+      return Error{reader_.where() + ": " + core::toString(rejection->fault) + ": " +
+                   rejection->detail};
+    }
+    return sample;
+  }
+
+ private:
+  adapters::ImuCsvReader reader_;
+  core::ImuSampleChecker checker_;
+};
+
+Result<core::Success> validate(const SinsOptions& options) {
+  const bool earth = options.frame == "earth";
+  if (earth && !options.init_lla) {
+    return Error{"--init-lla: required with --frame earth"};
+  }
+  if (!earth && options.init_lla) {
+    return Error{"--init-lla: only with --frame earth"};
+  }
+  if (!earth && options.align_s) {
+    return Error{"--align: only with --frame earth (alignment needs gravity and Earth rate)"};
+  }
+  if (!options.init_quat && !options.align_s) {
+    return Error{"give --init-quat or --align"};
+  }
+  if (options.init_quat) {
+    const auto& q = *options.init_quat;
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!std::isfinite(norm) || std::abs(norm - 1.0) > kUnitNormTolerance) {
+      return Error{"--init-quat: expected a unit quaternion w,x,y,z (norm within 1e-6 of 1)"};
+    }
+  }
+  if (options.init_lla) {
+    const auto& lla = *options.init_lla;
+    if (!(std::abs(lla[0]) <= 90.0) || !(std::abs(lla[1]) <= 360.0) ||
+        !(lla[2] >= -12000.0 && lla[2] <= 100000.0)) {
+      return Error{"--init-lla: expected latitude in [-90, 90] deg, longitude in [-360, 360] deg "
+                   "and height in [-12000, 100000] m"};
+    }
+  }
+  for (const double v : options.init_vel) {
+    if (!std::isfinite(v)) {
+      return Error{"--init-vel: expected three finite numbers in m/s"};
+    }
+  }
+  if (options.align_s && !(*options.align_s > 0.0 && *options.align_s < 1e6)) {
+    return Error{"--align: expected a window in (0, 1e6) s"};
+  }
+  return core::Success{};
+}
+
+Eigen::Vector3d toVector(const std::array<double, 3>& values) {
+  return {values[0], values[1], values[2]};
+}
+
+/// Runs the strapdown over the pending samples, then the rest of the stream, writing a row per
+/// update. Returns the number of updates.
+template <typename Frame>
+Result<std::size_t> navigate(core::Strapdown<Frame>& strapdown,
+                             std::span<const core::ImuSample> pending, CheckedImuStream& stream,
+                             adapters::NavCsvWriter& writer) {
+  std::size_t updates = 0;
+  const auto feed = [&](const core::ImuSample& sample) {
+    if (const auto update = strapdown.push(sample)) {
+      writer.write(update->state);
+      ++updates;
+    }
+  };
+  for (const core::ImuSample& sample : pending) {
+    feed(sample);
+  }
+  while (true) {
+    auto sample = stream.next();
+    if (!sample) {
+      return sample.error();
+    }
+    if (!sample.value()) {
+      return updates;
+    }
+    feed(*sample.value());
+  }
+}
+
+/// navigate(), then close the file; on any failure the half-written file is removed so that it
+/// cannot be mistaken for a result.
+template <typename Frame>
+Result<std::size_t> navigateInto(core::Strapdown<Frame>& strapdown,
+                                 std::span<const core::ImuSample> pending,
+                                 CheckedImuStream& stream, adapters::NavCsvWriter& writer,
+                                 const std::string& out_path) {
+  Result<std::size_t> updates = navigate(strapdown, pending, stream, writer);
+  Result<core::Success> closed = writer.close();
+  if (updates && !closed) {
+    updates = closed.error();
+  }
+  if (!updates) {
+    std::remove(out_path.c_str());
+  }
+  return updates;
+}
+
+/// The first two samples: together they give the sample period, hence the start time.
+Result<std::vector<core::ImuSample>> readFirstTwo(CheckedImuStream& stream,
+                                                  const std::string& path) {
+  std::vector<core::ImuSample> samples;
+  while (samples.size() < 2) {
+    auto sample = stream.next();
+    if (!sample) {
+      return sample.error();
+    }
+    if (!sample.value()) {
+      return Error{path + ": expected at least two samples"};
+    }
+    samples.push_back(*sample.value());
+  }
+  return samples;
+}
+
+Result<std::size_t> runEarth(const SinsOptions& options, CheckedImuStream& stream,
+                             std::vector<core::ImuSample> samples, std::int64_t start_ns) {
+  const auto& lla = *options.init_lla;
+  const core::Geodetic position{lla[0] * kRadPerDeg, lla[1] * kRadPerDeg, lla[2]};
+  core::EarthNavState initial{start_ns, Eigen::Quaterniond::Identity(),
+                              toVector(options.init_vel), position};
+  core::ImuCalibration calibration;
+  std::size_t first_pending = 0;
+  if (options.align_s) {
+    const auto window_end_ns = start_ns + std::llround(*options.align_s * 1e9);
+    while (samples.back().t_ns <= window_end_ns) {
+      auto sample = stream.next();
+      if (!sample) {
+        return sample.error();
+      }
+      if (!sample.value()) {
+        break;
+      }
+      samples.push_back(*sample.value());
+    }
+    const std::size_t window_size =
+        samples.back().t_ns <= window_end_ns ? samples.size() : samples.size() - 1;
+    core::AlignmentConfig config;
+    config.position = position;
+    config.subsamples = options.subsamples;
+    const auto aligned = core::alignStationary(std::span(samples.data(), window_size), config);
+    if (!aligned) {
+      return Error{options.imu_path + ": alignment over the first " +
+                   std::to_string(*options.align_s) + " s: " + aligned.error().message};
+    }
+    initial = aligned.value().state;
+    calibration = aligned.value().estimated_biases;
+    first_pending = aligned.value().samples_used;
+  } else {
+    const auto& q = *options.init_quat;
+    initial.q_nb = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  }
+  auto writer = adapters::NavCsvWriter::createEarth(options.out_path);
+  if (!writer) {
+    return writer.error();
+  }
+  core::Strapdown<core::EarthFrame> strapdown(options.subsamples, initial, calibration);
+  return navigateInto(strapdown, std::span(samples).subspan(first_pending), stream,
+                      writer.value(), options.out_path);
+}
+
+Result<std::size_t> runInertial(const SinsOptions& options, CheckedImuStream& stream,
+                                const std::vector<core::ImuSample>& samples,
+                                std::int64_t start_ns) {
+  const auto& q = *options.init_quat;
+  const core::InertialNavState initial{
+      start_ns, Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(),
+      toVector(options.init_vel), Eigen::Vector3d::Zero()};
+  auto writer = adapters::NavCsvWriter::createInertial(options.out_path);
+  if (!writer) {
+    return writer.error();
+  }
+  core::Strapdown<core::InertialFrame> strapdown(options.subsamples, initial);
+  return navigateInto(strapdown, samples, stream, writer.value(), options.out_path);
+}
+
+Result<std::size_t> run(const SinsOptions& options) {
+  if (auto valid = validate(options); !valid) {
+    return valid.error();
+  }
+  auto reader = adapters::ImuCsvReader::open(options.imu_path);
+  if (!reader) {
+    return reader.error();
+  }
+  CheckedImuStream stream(std::move(reader).value());
+  auto first = readFirstTwo(stream, options.imu_path);
+  if (!first) {
+    return first.error();
+  }
+  std::vector<core::ImuSample> samples = std::move(first).value();
+  const std::int64_t start_ns = samples[0].t_ns - (samples[1].t_ns - samples[0].t_ns);
+  if (options.frame == "earth") {
+    return runEarth(options, stream, std::move(samples), start_ns);
+  }
+  return runInertial(options, stream, samples, start_ns);
+}
+
+}  // namespace
+
+int runSins(const SinsOptions& options) {
+  const Result<std::size_t> updates = run(options);
+  if (!updates) {
+    std::fprintf(stderr, "monorail sins: %s\n", updates.error().message.c_str());
+    return kExitBadInput;
+  }
+  std::printf("monorail sins: %zu updates of %d sub-samples written to %s\n", updates.value(),
+              options.subsamples, options.out_path.c_str());
+  return kExitOk;
+}
+
+}  // namespace monorail::tool

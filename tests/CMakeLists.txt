@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(core_tests
+  core/alignment_test.cpp
+  core/coning_sculling_test.cpp
+  core/earth_test.cpp
+  core/imu_sample_checker_test.cpp
+  core/rotation_test.cpp
+  core/strapdown_test.cpp
+)
+# libquadmath: the coning and sculling residuals are evaluated in quadruple precision.
+target_link_libraries(core_tests PRIVATE monorail_core GTest::gtest_main quadmath)
+target_compile_options(core_tests PRIVATE -Wno-pedantic)  # __float128 is a GNU extension
+gtest_discover_tests(core_tests DISCOVERY_MODE PRE_TEST)
+
+add_executable(adapter_tests
+  adapters/csv_test.cpp
+  adapters/imu_csv_test.cpp
+  adapters/nav_csv_test.cpp
+)
+target_link_libraries(adapter_tests PRIVATE monorail_adapters GTest::gtest_main)
+gtest_discover_tests(adapter_tests DISCOVERY_MODE PRE_TEST)
+
+add_executable(cli_tests cli/sins_cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE monorail_adapters GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE MONORAIL_TOOL="$<TARGET_FILE:monorail>")
+add_dependencies(cli_tests monorail)
+gtest_discover_tests(cli_tests DISCOVERY_MODE PRE_TEST)
+
+if(MONORAIL_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(strapdown_bench bench/strapdown_bench.cpp)
+  target_link_libraries(strapdown_bench PRIVATE monorail_core benchmark::benchmark)
+endif()

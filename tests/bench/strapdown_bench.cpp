@@ -1,0 +1,75 @@
+// Throughput of the compensated strapdown update, ns per IMU sample, for N = 1..6, beside a
+// baseline measured in the same run: summing the same increments (the least work any
+// navigation must do per sample). Report ratios, not absolute times: see README.
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+#include <vector>
+
+#include "monorail/core/classical_motion.hpp"
+#include "monorail/core/imu_error_model.hpp"
+#include "monorail/core/strapdown.hpp"
+
+namespace {
+
+using monorail::core::EarthFrame;
+using monorail::core::ImuSample;
+
+constexpr std::int64_t kPeriod_ns = 5'000'000;  // 200 Hz
+constexpr std::size_t kPoolSize = 4096;
+
+const monorail::core::Geodetic kSite{0.697, 2.030, 50.0};
+
+/// A pool of realistic samples (a still FOG IMU, noise on) to cycle through.
+const std::vector<ImuSample>& samplePool() {
+  static const std::vector<ImuSample> pool = [] {
+    const monorail::core::StationaryOnEarth stand{kSite, {0.01, 0.02, 0.5}};
+    monorail::core::ImuErrorInjector injector(monorail::core::ImuErrorModel::paperFibreOptic(), 1);
+    std::vector<ImuSample> samples;
+    for (std::size_t k = 0; k < kPoolSize; ++k) {
+      const auto t = static_cast<std::int64_t>(k);
+      samples.push_back(injector.apply(stand.sample(t * kPeriod_ns, (t + 1) * kPeriod_ns), 0.005));
+    }
+    return samples;
+  }();
+  return pool;
+}
+
+void BM_StrapdownUpdate(benchmark::State& state) {
+  const int subsamples = static_cast<int>(state.range(0));
+  const auto& pool = samplePool();
+  monorail::core::EarthNavState initial;
+  initial.position = kSite;
+  monorail::core::Strapdown<EarthFrame> strapdown(subsamples, initial);
+  std::int64_t t_ns = 0;
+  std::size_t index = 0;
+  for (auto _ : state) {
+    ImuSample sample = pool[index];
+    index = (index + 1) % kPoolSize;
+    t_ns += kPeriod_ns;
+    sample.t_ns = t_ns;
+    benchmark::DoNotOptimize(strapdown.push(sample));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_StrapdownUpdate)->DenseRange(1, 6)->ArgName("N");
+
+void BM_BaselineSumIncrements(benchmark::State& state) {
+  const auto& pool = samplePool();
+  Eigen::Vector3d sum_dtheta = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_dv = Eigen::Vector3d::Zero();
+  std::size_t index = 0;
+  for (auto _ : state) {
+    sum_dtheta += pool[index].dtheta_b;
+    sum_dv += pool[index].dv_b;
+    index = (index + 1) % kPoolSize;
+    benchmark::DoNotOptimize(sum_dtheta);
+    benchmark::DoNotOptimize(sum_dv);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_BaselineSumIncrements);
+
+}  // namespace
+
+BENCHMARK_MAIN();

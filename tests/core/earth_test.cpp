@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "monorail/core/earth.hpp"
+
+namespace monorail::core {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(NormalGravity, MatchesTheWgs84ValuesOnTheEquatorAndAtThePole) {
+  // TR8350.2 table 3.4: gamma_e = 9.7803253359, gamma_p = 9.8321849378 m/s^2.
+  EXPECT_NEAR(normalGravity_mps2(0.0, 0.0), 9.7803253359, 1e-10);
+  EXPECT_NEAR(normalGravity_mps2(90.0 * kDeg, 0.0), 9.8321849378, 1e-9);
+}
+
+TEST(NormalGravity, FallsByTheFreeAirGradientWithHeight) {
+  // About 3.086e-6 s^-2 at 45 deg (TR8350.2 eq. 4-3, first order).
+  const double lat = 45.0 * kDeg;
+  const double gradient = (normalGravity_mps2(lat, 0.0) - normalGravity_mps2(lat, 100.0)) / 100.0;
+  EXPECT_NEAR(gradient, 3.086e-6, 0.005e-6);
+}
+
+TEST(Radii, EqualTheEllipsoidsOnTheEquatorAndAtThePole) {
+  const double a = wgs84::kSemiMajorAxis_m;
+  const double e2 = wgs84::kEccentricitySquared;
+  EXPECT_NEAR(meridianRadius_m(0.0), a * (1.0 - e2), 1e-6);
+  EXPECT_NEAR(primeVerticalRadius_m(0.0), a, 1e-6);
+  // At the pole both equal a / sqrt(1 - e2).
+  EXPECT_NEAR(meridianRadius_m(90.0 * kDeg), a / std::sqrt(1.0 - e2), 1e-6);
+  EXPECT_NEAR(primeVerticalRadius_m(90.0 * kDeg), a / std::sqrt(1.0 - e2), 1e-6);
+}
+
+TEST(EarthQuantities, EarthRateLiesInTheNorthUpPlaneAndTransportRateFollowsVelocity) {
+  const Geodetic position{40.0 * kDeg, 116.0 * kDeg, 0.0};
+  const EarthQuantities earth = earthQuantities(position, {10.0, 5.0, 0.0});
+  EXPECT_DOUBLE_EQ(earth.omega_ie_n.x(), 0.0);
+  EXPECT_NEAR(earth.omega_ie_n.norm(), wgs84::kEarthRate_radps, 1e-18);
+  // North velocity turns the frame about -East, east velocity about North and Up.
+  EXPECT_NEAR(earth.omega_en_n.x(), -5.0 / earth.meridian_radius_m, 1e-15);
+  EXPECT_NEAR(earth.omega_en_n.y(), 10.0 / earth.prime_vertical_radius_m, 1e-15);
+  EXPECT_NEAR(earth.omega_en_n.z(), 10.0 * std::tan(40.0 * kDeg) / earth.prime_vertical_radius_m,
+              1e-15);
+  EXPECT_LT(earth.g_n.z(), -9.80);
+}
+
+}  // namespace
+}  // namespace monorail::core
