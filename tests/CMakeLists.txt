@@ -33,3 +33,9 @@ if(MONORAIL_BUILD_BENCHMARKS)
   add_executable(strapdown_bench bench/strapdown_bench.cpp)
   target_link_libraries(strapdown_bench PRIVATE monorail_core benchmark::benchmark)
 endif()
+
+# Keeps the benchmark building and running; it asserts nothing about time (see tests/bench/run).
+if(MONORAIL_BUILD_BENCHMARKS)
+  add_test(NAME strapdown_bench_smoke
+           COMMAND strapdown_bench --benchmark_min_time=0.001 --benchmark_filter=N:4)
+endif()

@@ -73,8 +73,8 @@ void appendSecondsFromNanoseconds(std::string& out, long long t_ns) {
   if (t_ns < 0) {
     out.push_back('-');
   }
-  const unsigned long long magnitude =
-      t_ns < 0 ? 0ULL - static_cast<unsigned long long>(t_ns) : static_cast<unsigned long long>(t_ns);
+  const unsigned long long magnitude = t_ns < 0 ? 0ULL - static_cast<unsigned long long>(t_ns)
+                                                : static_cast<unsigned long long>(t_ns);
   out += std::to_string(magnitude / 1000000000ULL);
   unsigned long long fraction = magnitude % 1000000000ULL;
   if (fraction == 0) {

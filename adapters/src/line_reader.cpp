@@ -17,8 +17,7 @@ core::Result<LineReader> LineReader::open(const std::string& path) {
   return LineReader(path, file);
 }
 
-LineReader::LineReader(std::string path, std::FILE* file)
-    : path_(std::move(path)), file_(file) {}
+LineReader::LineReader(std::string path, std::FILE* file) : path_(std::move(path)), file_(file) {}
 
 bool LineReader::refill() {
   // Keep the unfinished line at the front and append the next chunk after it.
@@ -30,8 +29,8 @@ bool LineReader::refill() {
   buffer_.resize(kept + got);
   if (got < kChunkBytes) {
     if (std::ferror(file_.get()) != 0) {
-      read_error_ = path_ + ":" + std::to_string(line_number_ + 1) +
-                    ": read failed: " + std::strerror(errno);
+      read_error_ =
+          path_ + ":" + std::to_string(line_number_ + 1) + ": read failed: " + std::strerror(errno);
     }
     end_of_file_ = true;
   }

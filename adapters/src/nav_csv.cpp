@@ -42,9 +42,9 @@ core::Result<NavCsvWriter> NavCsvWriter::createInertial(const std::string& path)
 void NavCsvWriter::write(const core::EarthNavState& state) {
   std::string& row = file_->row();
   appendTimeAndAttitude(row, state.t_ns, state.q_nb);
-  appendFields(row, {state.v_n.x(), state.v_n.y(), state.v_n.z(),
-                     state.position.lat_rad * kDegPerRad, state.position.lon_rad * kDegPerRad,
-                     state.position.h_m});
+  appendFields(row,
+               {state.v_n.x(), state.v_n.y(), state.v_n.z(), state.position.lat_rad * kDegPerRad,
+                state.position.lon_rad * kDegPerRad, state.position.h_m});
   file_->endRow();
 }
 
@@ -73,9 +73,9 @@ core::Result<NavCsvReader> NavCsvReader::open(const std::string& path) {
     if (line == kInertialNavCsvHeader) {
       return NavCsvReader(std::move(reader), Frame::kInertial);
     }
-    return core::Error{path + ":" + std::to_string(reader.lineNumber()) + ": expected the header '" +
-                       kEarthNavCsvHeader + "' or '" + kInertialNavCsvHeader + "', got " +
-                       quoteField(line)};
+    return core::Error{path + ":" + std::to_string(reader.lineNumber()) +
+                       ": expected the header '" + kEarthNavCsvHeader + "' or '" +
+                       kInertialNavCsvHeader + "', got " + quoteField(line)};
   }
   return core::Error{path + ": empty file; expected a navigation header"};
 }

@@ -57,7 +57,8 @@ StateMatrix initialCovariance(const AlignmentConfig& config) {
   return sigma.array().square().matrix().asDiagonal();
 }
 
-Result<std::int64_t> samplePeriod(std::span<const ImuSample> window, const AlignmentConfig& config) {
+Result<std::int64_t> samplePeriod(std::span<const ImuSample> window,
+                                  const AlignmentConfig& config) {
   const auto needed = static_cast<std::size_t>(2 * config.subsamples);
   if (window.size() < needed) {
     return Error{"alignment window has " + std::to_string(window.size()) +
@@ -101,16 +102,16 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
   StateMatrix covariance = initialCovariance(config);
   // White noise per sample of sigma over a period h integrates to a random walk of
   // sigma^2 h per second.
-  const double angle_random_walk = config.gyro_noise_radps * config.gyro_noise_radps * sample_period_s;
+  const double angle_random_walk =
+      config.gyro_noise_radps * config.gyro_noise_radps * sample_period_s;
   const double velocity_random_walk =
       config.accel_noise_mps2 * config.accel_noise_mps2 * sample_period_s;
   const Eigen::Matrix<double, 3, kAlignmentStateSize> zero_velocity_jacobian =
       (Eigen::Matrix<double, 3, kAlignmentStateSize>() << Eigen::Matrix3d::Zero(),
        Eigen::Matrix3d::Identity(), Eigen::Matrix<double, 3, 6>::Zero())
           .finished();
-  const Eigen::Matrix3d zero_velocity_noise = Eigen::Matrix3d::Identity() *
-                                              config.zero_velocity_sigma_mps *
-                                              config.zero_velocity_sigma_mps;
+  const Eigen::Matrix3d zero_velocity_noise =
+      Eigen::Matrix3d::Identity() * config.zero_velocity_sigma_mps * config.zero_velocity_sigma_mps;
 
   std::int64_t previous_update_ns = start.t_ns;
   for (const ImuSample& sample : window) {
@@ -124,8 +125,12 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
     const StateMatrix f_dt = errorDynamics(update->state, f_n) * dt_s;
     const StateMatrix transition = StateMatrix::Identity() + f_dt + 0.5 * f_dt * f_dt;
     StateMatrix process_noise = StateMatrix::Zero();
-    process_noise.block<3, 3>(kAttitude, kAttitude).diagonal().setConstant(angle_random_walk * dt_s);
-    process_noise.block<3, 3>(kVelocity, kVelocity).diagonal().setConstant(velocity_random_walk * dt_s);
+    process_noise.block<3, 3>(kAttitude, kAttitude)
+        .diagonal()
+        .setConstant(angle_random_walk * dt_s);
+    process_noise.block<3, 3>(kVelocity, kVelocity)
+        .diagonal()
+        .setConstant(velocity_random_walk * dt_s);
     propagateCovariance(covariance, transition, process_noise);
 
     // The vehicle is still: the computed velocity is the velocity error.

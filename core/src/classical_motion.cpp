@@ -24,7 +24,8 @@ EarthNavState StationaryOnEarth::truth(std::int64_t t_ns) const {
 }
 
 ImuSample EastwardOnParallel::sample(std::int64_t t_start_ns, std::int64_t t_end_ns) const {
-  // Body = n frame: it turns at omega_in; steady velocity needs f = (2 omega_ie + omega_en) x v - g.
+  // Body = n frame: it turns at omega_in; steady velocity needs f = (2 omega_ie + omega_en) x v -
+  // g.
   const Eigen::Vector3d v_n(speed_mps, 0.0, 0.0);
   const EarthQuantities earth = earthQuantities(start, v_n);
   const Eigen::Vector3d f_n = (2.0 * earth.omega_ie_n + earth.omega_en_n).cross(v_n) - earth.g_n;

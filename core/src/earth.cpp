@@ -27,9 +27,9 @@ double normalGravity_mps2(double lat_rad, double h_m) {
                               std::sqrt(oneMinusESquaredSinSquared(lat_rad));
   const double a = wgs84::kSemiMajorAxis_m;
   const double f = wgs84::kFlattening;
-  const double height_factor =
-      1.0 - 2.0 / a * (1.0 + f + wgs84::kGravityRatioM - 2.0 * f * sin2) * h_m +
-      3.0 * h_m * h_m / (a * a);
+  const double height_factor = 1.0 -
+                               2.0 / a * (1.0 + f + wgs84::kGravityRatioM - 2.0 * f * sin2) * h_m +
+                               3.0 * h_m * h_m / (a * a);
   return on_ellipsoid * height_factor;
 }
 

@@ -48,8 +48,9 @@ ImuSample ImuErrorInjector::apply(const ImuSample& truth, double dt_s) {
   const Eigen::Vector3d accel_noise(gaussian_.next(), gaussian_.next(), gaussian_.next());
   ImuSample measured;
   measured.t_ns = truth.t_ns;
-  measured.dtheta_b = gyro_error_matrix_ * truth.dtheta_b +
-                      (model_.deterministic.gyro.bias + model_.gyro_noise_radps * gyro_noise) * dt_s;
+  measured.dtheta_b =
+      gyro_error_matrix_ * truth.dtheta_b +
+      (model_.deterministic.gyro.bias + model_.gyro_noise_radps * gyro_noise) * dt_s;
   measured.dv_b = accel_error_matrix_ * truth.dv_b +
                   (model_.deterministic.accel.bias + model_.accel_noise_mps2 * accel_noise) * dt_s;
   return measured;

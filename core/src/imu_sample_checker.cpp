@@ -36,11 +36,10 @@ std::optional<ImuRejection> ImuSampleChecker::check(const ImuSample& sample) {
     interval_ns = sample.t_ns - *last_t_ns_;
     if (period_ns_ && static_cast<double>(*interval_ns) >
                           limits_.max_gap_periods * static_cast<double>(*period_ns_)) {
-      return ImuRejection{ImuFault::kGap, "interval of " + std::to_string(*interval_ns) +
-                                              " ns exceeds " +
-                                              std::to_string(limits_.max_gap_periods) +
-                                              " sample periods of " +
-                                              std::to_string(*period_ns_) + " ns"};
+      return ImuRejection{ImuFault::kGap,
+                          "interval of " + std::to_string(*interval_ns) + " ns exceeds " +
+                              std::to_string(limits_.max_gap_periods) + " sample periods of " +
+                              std::to_string(*period_ns_) + " ns"};
     }
   }
   // The range is judged over the nominal period; before it is known, over this interval.

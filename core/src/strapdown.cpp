@@ -31,8 +31,7 @@ Eigen::Vector3d velocityChange(const Eigen::Matrix3d& c_nb_previous, const Eigen
 }  // namespace
 
 EarthNavState propagateEarth(const EarthNavState& previous,
-                             const CompensatedIncrement<double>& increment,
-                             std::int64_t t_end_ns) {
+                             const CompensatedIncrement<double>& increment, std::int64_t t_end_ns) {
   const double dt_s = secondsFromNanoseconds(t_end_ns - previous.t_ns);
   const Eigen::Matrix3d c_nb_previous = previous.q_nb.toRotationMatrix();
   const Eigen::Vector3d dv_b = increment.velocityIncrement();
@@ -53,8 +52,8 @@ EarthNavState propagateEarth(const EarthNavState& previous,
 
   EarthNavState next;
   next.t_ns = t_end_ns;
-  next.v_n = previous.v_n +
-             velocityChange(c_nb_previous, dv_b, earth, omega_en_mid_n, v_mid_n, dt_s);
+  next.v_n =
+      previous.v_n + velocityChange(c_nb_previous, dv_b, earth, omega_en_mid_n, v_mid_n, dt_s);
 
   // Position by the trapezoid rule; height first so that latitude uses the mean height, and
   // latitude before longitude for the mean latitude.

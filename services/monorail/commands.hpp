@@ -16,24 +16,24 @@ struct SinsOptions {
   std::string imu_path;
   std::string out_path;
   int subsamples = 4;
-  std::string frame;                                 ///< "earth" or "inertial"
-  std::optional<std::array<double, 4>> init_quat;    ///< q_nb, w,x,y,z
-  std::optional<std::array<double, 3>> init_lla;     ///< lat_deg, lon_deg, h_m
-  std::array<double, 3> init_vel{};                  ///< m/s, ENU or inertial axes
-  std::optional<double> align_s;                     ///< stationary alignment window, s
+  std::string frame;                               ///< "earth" or "inertial"
+  std::optional<std::array<double, 4>> init_quat;  ///< q_nb, w,x,y,z
+  std::optional<std::array<double, 3>> init_lla;   ///< lat_deg, lon_deg, h_m
+  std::array<double, 3> init_vel{};                ///< m/s, ENU or inertial axes
+  std::optional<double> align_s;                   ///< stationary alignment window, s
 };
 int runSins(const SinsOptions& options);
 
 struct SynthOptions {
-  std::string motion;                                ///< stationary, eastward or coning
+  std::string motion;  ///< stationary, eastward or coning
   double seconds = 450.0;
   double rate_hz = 100.0;
   std::array<double, 3> lla{39.0 + 56.0 / 60.0, 116.0 + 20.0 / 60.0, 0.0};  ///< deg, deg, m
   std::array<double, 3> attitude_deg{0.0, 0.0, 0.0};  ///< roll, pitch, yaw (CCW from East)
-  double speed_mps = 2.0;                            ///< eastward
-  double cone_half_angle_deg = 0.5;                  ///< coning
-  double cone_frequency_hz = 0.05;                   ///< coning: pi/10 rad/s as in the paper
-  std::string errors = "none";                       ///< none or paper-fog
+  double speed_mps = 2.0;                             ///< eastward
+  double cone_half_angle_deg = 0.5;                   ///< coning
+  double cone_frequency_hz = 0.05;                    ///< coning: pi/10 rad/s as in the paper
+  std::string errors = "none";                        ///< none or paper-fog
   std::uint64_t seed = 1;
   std::string imu_path;
   std::string truth_path;

@@ -102,7 +102,8 @@ int runCompare(const CompareOptions& options) {
   } else if (!truth) {
     comparison = truth.error();
   } else if (nav.value().frame() != truth.value().frame()) {
-    comparison = Error{options.nav_path + " and " + options.truth_path + " are of different frames"};
+    comparison =
+        Error{options.nav_path + " and " + options.truth_path + " are of different frames"};
   } else {
     comparison = compare(nav.value(), truth.value());
   }

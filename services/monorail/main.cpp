@@ -36,7 +36,8 @@ void addSynth(CLI::App& app, monorail::tool::SynthOptions& options) {
   synth->add_option("--lla", options.lla, "lat_deg,lon_deg,h_m")->delimiter(',');
   synth->add_option("--attitude", options.attitude_deg, "roll,pitch,yaw in deg (stationary)")
       ->delimiter(',');
-  synth->add_option("--speed", options.speed_mps, "eastward speed, m/s")->check(CLI::Range(-50.0, 50.0));
+  synth->add_option("--speed", options.speed_mps, "eastward speed, m/s")
+      ->check(CLI::Range(-50.0, 50.0));
   synth->add_option("--cone-angle", options.cone_half_angle_deg, "coning half-angle, deg")
       ->check(CLI::Range(0.0, 45.0));
   synth->add_option("--cone-frequency", options.cone_frequency_hz, "coning frequency, Hz")
@@ -45,7 +46,8 @@ void addSynth(CLI::App& app, monorail::tool::SynthOptions& options) {
       ->check(CLI::IsMember({"none", "paper-fog"}));
   synth->add_option("--seed", options.seed, "random seed of the sensor noise");
   synth->add_option("--imu-out", options.imu_path, "IMU increments (CSV)")->required();
-  synth->add_option("--truth-out", options.truth_path, "truth at every sample (NAV CSV)")->required();
+  synth->add_option("--truth-out", options.truth_path, "truth at every sample (NAV CSV)")
+      ->required();
 }
 
 void addCompare(CLI::App& app, monorail::tool::CompareOptions& options) {

@@ -68,8 +68,9 @@ Result<core::Success> validate(const SinsOptions& options) {
     const auto& lla = *options.init_lla;
     if (!(std::abs(lla[0]) <= 90.0) || !(std::abs(lla[1]) <= 360.0) ||
         !(lla[2] >= -12000.0 && lla[2] <= 100000.0)) {
-      return Error{"--init-lla: expected latitude in [-90, 90] deg, longitude in [-360, 360] deg "
-                   "and height in [-12000, 100000] m"};
+      return Error{
+          "--init-lla: expected latitude in [-90, 90] deg, longitude in [-360, 360] deg "
+          "and height in [-12000, 100000] m"};
     }
   }
   for (const double v : options.init_vel) {
@@ -119,9 +120,8 @@ Result<std::size_t> navigate(core::Strapdown<Frame>& strapdown,
 /// cannot be mistaken for a result.
 template <typename Frame>
 Result<std::size_t> navigateInto(core::Strapdown<Frame>& strapdown,
-                                 std::span<const core::ImuSample> pending,
-                                 CheckedImuStream& stream, adapters::NavCsvWriter& writer,
-                                 const std::string& out_path) {
+                                 std::span<const core::ImuSample> pending, CheckedImuStream& stream,
+                                 adapters::NavCsvWriter& writer, const std::string& out_path) {
   Result<std::size_t> updates = navigate(strapdown, pending, stream, writer);
   Result<core::Success> closed = writer.close();
   if (updates && !closed) {
@@ -154,8 +154,8 @@ Result<std::size_t> runEarth(const SinsOptions& options, CheckedImuStream& strea
                              std::vector<core::ImuSample> samples, std::int64_t start_ns) {
   const auto& lla = *options.init_lla;
   const core::Geodetic position{lla[0] * kRadPerDeg, lla[1] * kRadPerDeg, lla[2]};
-  core::EarthNavState initial{start_ns, Eigen::Quaterniond::Identity(),
-                              toVector(options.init_vel), position};
+  core::EarthNavState initial{start_ns, Eigen::Quaterniond::Identity(), toVector(options.init_vel),
+                              position};
   core::ImuCalibration calibration;
   std::size_t first_pending = 0;
   if (options.align_s) {
@@ -192,17 +192,17 @@ Result<std::size_t> runEarth(const SinsOptions& options, CheckedImuStream& strea
     return writer.error();
   }
   core::Strapdown<core::EarthFrame> strapdown(options.subsamples, initial, calibration);
-  return navigateInto(strapdown, std::span(samples).subspan(first_pending), stream,
-                      writer.value(), options.out_path);
+  return navigateInto(strapdown, std::span(samples).subspan(first_pending), stream, writer.value(),
+                      options.out_path);
 }
 
 Result<std::size_t> runInertial(const SinsOptions& options, CheckedImuStream& stream,
                                 const std::vector<core::ImuSample>& samples,
                                 std::int64_t start_ns) {
   const auto& q = *options.init_quat;
-  const core::InertialNavState initial{
-      start_ns, Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(),
-      toVector(options.init_vel), Eigen::Vector3d::Zero()};
+  const core::InertialNavState initial{start_ns,
+                                       Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(),
+                                       toVector(options.init_vel), Eigen::Vector3d::Zero()};
   auto writer = adapters::NavCsvWriter::createInertial(options.out_path);
   if (!writer) {
     return writer.error();

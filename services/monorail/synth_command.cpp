@@ -62,24 +62,28 @@ Result<std::int64_t> run(const SynthOptions& options) {
     if (!truth) return truth.error();
     const core::ClassicalConing coning{options.cone_half_angle_deg * kRadPerDeg,
                                        2.0 * std::numbers::pi * options.cone_frequency_hz};
-    return writeScenario(options, coning, [&](std::int64_t t_ns) {
-      return core::InertialNavState{t_ns, coning.attitude(core::secondsFromNanoseconds(t_ns)),
-                                    Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    }, truth.value());
+    return writeScenario(
+        options, coning,
+        [&](std::int64_t t_ns) {
+          return core::InertialNavState{t_ns, coning.attitude(core::secondsFromNanoseconds(t_ns)),
+                                        Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+        },
+        truth.value());
   }
   auto truth = adapters::NavCsvWriter::createEarth(options.truth_path);
   if (!truth) return truth.error();
   if (options.motion == "eastward") {
     const core::EastwardOnParallel eastward{position, options.speed_mps};
-    return writeScenario(options, eastward,
-                         [&](std::int64_t t_ns) { return eastward.truth(t_ns); }, truth.value());
+    return writeScenario(
+        options, eastward, [&](std::int64_t t_ns) { return eastward.truth(t_ns); }, truth.value());
   }
   const core::StationaryOnEarth stationary{
-      position, core::EulerAngles{options.attitude_deg[0] * kRadPerDeg,
-                                  options.attitude_deg[1] * kRadPerDeg,
-                                  options.attitude_deg[2] * kRadPerDeg}};
-  return writeScenario(options, stationary,
-                       [&](std::int64_t t_ns) { return stationary.truth(t_ns); }, truth.value());
+      position,
+      core::EulerAngles{options.attitude_deg[0] * kRadPerDeg, options.attitude_deg[1] * kRadPerDeg,
+                        options.attitude_deg[2] * kRadPerDeg}};
+  return writeScenario(
+      options, stationary, [&](std::int64_t t_ns) { return stationary.truth(t_ns); },
+      truth.value());
 }
 
 }  // namespace

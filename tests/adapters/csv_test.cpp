@@ -1,10 +1,10 @@
+#include "monorail/adapters/csv.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 #include <limits>
-
-#include "monorail/adapters/csv.hpp"
 
 namespace monorail::adapters {
 namespace {
@@ -25,7 +25,8 @@ TEST(ParseFiniteDouble, TakesNumbersAndRejectsEverythingElse) {
   EXPECT_EQ(parseFiniteDouble("1.5"), 1.5);
   EXPECT_EQ(parseFiniteDouble("-2e-3"), -2e-3);
   EXPECT_EQ(parseFiniteDouble("+7"), 7.0);
-  for (const char* bad : {"", "abc", "1.5x", "nan", "NaN", "inf", "-inf", "1e999", "0x10", "1,5", "--1"}) {
+  for (const char* bad :
+       {"", "abc", "1.5x", "nan", "NaN", "inf", "-inf", "1e999", "0x10", "1,5", "--1"}) {
     EXPECT_FALSE(parseFiniteDouble(bad)) << bad;
   }
 }

@@ -36,13 +36,16 @@ struct BadRecord {
   const char* expected_message;
 };
 
-void PrintTo(const BadRecord& record, std::ostream* out) { *out << record.line; }
+void PrintTo(const BadRecord& record, std::ostream* out) {
+  *out << record.line;
+}
 
 class ImuCsvBadRecord : public ::testing::TestWithParam<BadRecord> {};
 
 TEST_P(ImuCsvBadRecord, NamesFileLineAndWhatWasExpected) {
   testing::ScratchDirectory dir;
-  const auto path = dir.file("imu.csv", kHeader + "0.01,0,0,0,0,0,0.098\n" + GetParam().line + "\n");
+  const auto path =
+      dir.file("imu.csv", kHeader + "0.01,0,0,0,0,0,0.098\n" + GetParam().line + "\n");
   auto reader = ImuCsvReader::open(path);
   ASSERT_TRUE(reader);
   ASSERT_TRUE(reader.value().next());
@@ -54,13 +57,16 @@ TEST_P(ImuCsvBadRecord, NamesFileLineAndWhatWasExpected) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, ImuCsvBadRecord,
     ::testing::Values(
-        BadRecord{"0.02,0,0,abc,0,0,0.098", "column 4 (dtheta_z): expected a finite number, got 'abc'"},
+        BadRecord{"0.02,0,0,abc,0,0,0.098",
+                  "column 4 (dtheta_z): expected a finite number, got 'abc'"},
         BadRecord{"0.02,0,0,0,0,0", "expected 7 comma-separated fields, got 6"},
         BadRecord{"0.02,0,0,0,0,0,0.098,7", "expected 7 comma-separated fields, got 8"},
-        BadRecord{"0.02,nan,0,0,0,0,0.098", "column 2 (dtheta_x): expected a finite number, got 'nan'"},
+        BadRecord{"0.02,nan,0,0,0,0,0.098",
+                  "column 2 (dtheta_x): expected a finite number, got 'nan'"},
         BadRecord{"0.02,0,0,0,inf,0,0.098", "column 5 (dv_x): expected a finite number, got 'inf'"},
         BadRecord{"0.02,0,0,0,0,,0.098", "column 6 (dv_y): expected a finite number, got ''"},
-        BadRecord{"1e300,0,0,0,0,0,0.098", "column 1 (t): expected a time within +-9.2e9 s, got '1e300'"},
+        BadRecord{"1e300,0,0,0,0,0,0.098",
+                  "column 1 (t): expected a time within +-9.2e9 s, got '1e300'"},
         BadRecord{"\x01\xff\xfe", "expected 7 comma-separated fields, got 1"}));
 
 TEST(ImuCsvReader, RejectsAWrongHeaderAndAnEmptyFile) {
@@ -88,8 +94,8 @@ TEST(ImuCsv, WriterAndReaderRoundTripBitForBit) {
   const auto path = dir.path("imu.csv");
   auto writer = ImuCsvWriter::create(path);
   ASSERT_TRUE(writer);
-  const core::ImuSample sample{123'456'789, {1.0 / 3.0, -2e-9, 7.123456789012345e-5},
-                               {0.1, 1e-300, -9.80665 / 100.0}};
+  const core::ImuSample sample{
+      123'456'789, {1.0 / 3.0, -2e-9, 7.123456789012345e-5}, {0.1, 1e-300, -9.80665 / 100.0}};
   writer.value().write(sample);
   ASSERT_TRUE(writer.value().close());
   auto reader = ImuCsvReader::open(path);

@@ -48,7 +48,8 @@ TEST(NavCsvReader, RejectsUnknownHeadersAndBadRows) {
   ASSERT_FALSE(reader);
   EXPECT_NE(reader.error().message.find(unknown + ":1: expected the header"), std::string::npos);
 
-  const auto bad = dir.file("bad.csv", std::string(kInertialNavCsvHeader) + "\n1,1,0,0,0,0,0,0,0,0,x\n");
+  const auto bad =
+      dir.file("bad.csv", std::string(kInertialNavCsvHeader) + "\n1,1,0,0,0,0,0,0,0,0,x\n");
   auto bad_reader = NavCsvReader::open(bad);
   ASSERT_TRUE(bad_reader);
   auto row = bad_reader.value().next();

@@ -56,7 +56,9 @@ struct BadImuFile {
   std::string expected;  ///< after "<path>:"
 };
 
-void PrintTo(const BadImuFile& file, std::ostream* out) { *out << file.name; }
+void PrintTo(const BadImuFile& file, std::ostream* out) {
+  *out << file.name;
+}
 
 class SinsBadImuFile : public ::testing::TestWithParam<BadImuFile> {};
 
@@ -81,7 +83,8 @@ INSTANTIATE_TEST_SUITE_P(
                    "2: column 5 (dv_x): expected a finite number, got 'NaN'"},
         BadImuFile{"Infinity", kHeader + "0.01,0,0,0,0,0,-inf\n",
                    "2: column 7 (dv_z): expected a finite number, got '-inf'"},
-        BadImuFile{"TimeBackwards", kHeader + "0.01,0,0,0,0,0,0\n0.02,0,0,0,0,0,0\n0.015,0,0,0,0,0,0\n",
+        BadImuFile{"TimeBackwards",
+                   kHeader + "0.01,0,0,0,0,0,0\n0.02,0,0,0,0,0,0\n0.015,0,0,0,0,0,0\n",
                    "4: time not increasing: expected a time after 20000000 ns, got 15000000 ns"},
         BadImuFile{"TimeRepeated", kHeader + "0.01,0,0,0,0,0,0\n0.01,0,0,0,0,0,0\n",
                    "3: time not increasing: expected a time after 10000000 ns, got 10000000 ns"},
@@ -98,7 +101,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(SinsCli, OneSampleIsTooFewToKnowThePeriod) {
   testing::ScratchDirectory dir;
   const auto imu = dir.file("imu.csv", kHeader + "0.01,0,0,0,0,0,0\n");
-  const ToolRun run = runTool("sins --imu " + imu + " " + kInertialOptions + " --out " + dir.path("n"));
+  const ToolRun run =
+      runTool("sins --imu " + imu + " " + kInertialOptions + " --out " + dir.path("n"));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.output, "monorail sins: " + imu + ": expected at least two samples\n");
 }
@@ -106,7 +110,7 @@ TEST(SinsCli, OneSampleIsTooFewToKnowThePeriod) {
 TEST(SinsCli, AnUnreadableFileExitsWithTwo) {
   testing::ScratchDirectory dir;
   const ToolRun run = runTool("sins --imu " + dir.path("missing.csv") + " " + kInertialOptions +
-                          " --out " + dir.path("nav.csv"));
+                              " --out " + dir.path("nav.csv"));
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.output, "monorail sins: " + dir.path("missing.csv") +
                             ": cannot open for reading: No such file or directory\n");
@@ -118,7 +122,9 @@ struct BadOption {
   std::string expected;  ///< a part of the message
 };
 
-void PrintTo(const BadOption& option, std::ostream* out) { *out << option.name; }
+void PrintTo(const BadOption& option, std::ostream* out) {
+  *out << option.name;
+}
 
 class SinsBadOption : public ::testing::TestWithParam<BadOption> {};
 
@@ -135,19 +141,32 @@ TEST_P(SinsBadOption, ExitsWithTwoAndNamesTheOption) {
 INSTANTIATE_TEST_SUITE_P(
     Cases, SinsBadOption,
     ::testing::Values(
-        BadOption{"SubsamplesTooMany", "--subsamples 7 --frame inertial --init-quat 1,0,0,0", "--subsamples"},
-        BadOption{"SubsamplesNotANumber", "--subsamples four --frame inertial --init-quat 1,0,0,0", "--subsamples"},
+        BadOption{"SubsamplesTooMany", "--subsamples 7 --frame inertial --init-quat 1,0,0,0",
+                  "--subsamples"},
+        BadOption{"SubsamplesNotANumber", "--subsamples four --frame inertial --init-quat 1,0,0,0",
+                  "--subsamples"},
         BadOption{"UnknownFrame", "--subsamples 2 --frame ecef --init-quat 1,0,0,0", "--frame"},
-        BadOption{"NonUnitQuaternion", "--subsamples 2 --frame inertial --init-quat 1,1,0,0", "--init-quat: expected a unit quaternion"},
-        BadOption{"NaNQuaternion", "--subsamples 2 --frame inertial --init-quat nan,0,0,0", "--init-quat"},
-        BadOption{"ThreeQuaternionParts", "--subsamples 2 --frame inertial --init-quat 1,0,0", "--init-quat"},
-        BadOption{"EarthWithoutPosition", "--subsamples 2 --frame earth --init-quat 1,0,0,0", "--init-lla: required with --frame earth"},
-        BadOption{"LatitudeOutOfRange", "--subsamples 2 --frame earth --init-quat 1,0,0,0 --init-lla 91,0,0", "--init-lla: expected latitude"},
-        BadOption{"AlignInInertialFrame", "--subsamples 2 --frame inertial --align 10", "--align: only with --frame earth"},
-        BadOption{"AlignAndQuaternion", "--subsamples 2 --frame earth --init-lla 40,116,0 --align 10 --init-quat 1,0,0,0", "excludes"},
-        BadOption{"NegativeAlign", "--subsamples 2 --frame earth --init-lla 40,116,0 --align -5", "--align: expected"},
+        BadOption{"NonUnitQuaternion", "--subsamples 2 --frame inertial --init-quat 1,1,0,0",
+                  "--init-quat: expected a unit quaternion"},
+        BadOption{"NaNQuaternion", "--subsamples 2 --frame inertial --init-quat nan,0,0,0",
+                  "--init-quat"},
+        BadOption{"ThreeQuaternionParts", "--subsamples 2 --frame inertial --init-quat 1,0,0",
+                  "--init-quat"},
+        BadOption{"EarthWithoutPosition", "--subsamples 2 --frame earth --init-quat 1,0,0,0",
+                  "--init-lla: required with --frame earth"},
+        BadOption{"LatitudeOutOfRange",
+                  "--subsamples 2 --frame earth --init-quat 1,0,0,0 --init-lla 91,0,0",
+                  "--init-lla: expected latitude"},
+        BadOption{"AlignInInertialFrame", "--subsamples 2 --frame inertial --align 10",
+                  "--align: only with --frame earth"},
+        BadOption{"AlignAndQuaternion",
+                  "--subsamples 2 --frame earth --init-lla 40,116,0 --align 10 --init-quat 1,0,0,0",
+                  "excludes"},
+        BadOption{"NegativeAlign", "--subsamples 2 --frame earth --init-lla 40,116,0 --align -5",
+                  "--align: expected"},
         BadOption{"NoAttitude", "--subsamples 2 --frame inertial", "give --init-quat or --align"},
-        BadOption{"UnknownOption", "--subsamples 2 --frame inertial --init-quat 1,0,0,0 --speed 3", "--speed"}),
+        BadOption{"UnknownOption", "--subsamples 2 --frame inertial --init-quat 1,0,0,0 --speed 3",
+                  "--speed"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(SinsCli, AlignmentOnAMovingImuIsRefused) {
@@ -155,10 +174,13 @@ TEST(SinsCli, AlignmentOnAMovingImuIsRefused) {
   std::string rows = kHeader;
   for (int k = 1; k <= 100; ++k) rows += std::to_string(k * 0.01) + ",0,0,0,0.02,0,0.098\n";
   const auto imu = dir.file("imu.csv", rows);
-  const ToolRun run = runTool("sins --imu " + imu + " --subsamples 4 --frame earth --init-lla 40,116,0 "
-                          "--align 0.5 --out " + dir.path("nav.csv"));
+  const ToolRun run = runTool("sins --imu " + imu +
+                              " --subsamples 4 --frame earth --init-lla 40,116,0 "
+                              "--align 0.5 --out " +
+                              dir.path("nav.csv"));
   EXPECT_EQ(run.exit_code, 2);
-  EXPECT_NE(run.output.find(imu + ": alignment over the first 0.5"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(imu + ": alignment over the first 0.5"), std::string::npos)
+      << run.output;
   EXPECT_NE(run.output.find("not still"), std::string::npos) << run.output;
 }
 
@@ -167,12 +189,16 @@ TEST(SinsCli, GeneratedScenarioNavigatesReproduciblyAndRoundTrips) {
   testing::ScratchDirectory dir;
   const auto imu = dir.path("imu.csv");
   const auto truth = dir.path("truth.csv");
-  const ToolRun synth = runTool("synth --motion stationary --seconds 310 --errors paper-fog --seed 3 "
-                            "--attitude 1,2,60 --imu-out " + imu + " --truth-out " + truth);
+  const ToolRun synth = runTool(
+      "synth --motion stationary --seconds 310 --errors paper-fog --seed 3 "
+      "--attitude 1,2,60 --imu-out " +
+      imu + " --truth-out " + truth);
   ASSERT_EQ(synth.exit_code, 0) << synth.output;
   // WHEN it aligns for 300 s and navigates the last 10 s, twice
-  const std::string options = " --subsamples 4 --frame earth --init-lla 39.933333333333333,"
-                              "116.33333333333333,0 --align 300 --imu " + imu + " --out ";
+  const std::string options =
+      " --subsamples 4 --frame earth --init-lla 39.933333333333333,"
+      "116.33333333333333,0 --align 300 --imu " +
+      imu + " --out ";
   ASSERT_EQ(runTool("sins" + options + dir.path("a.csv")).exit_code, 0);
   ASSERT_EQ(runTool("sins" + options + dir.path("b.csv")).exit_code, 0);
   // THEN both outputs are identical byte for byte, with one row per 4 samples after alignment

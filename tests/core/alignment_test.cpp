@@ -1,10 +1,11 @@
+#include "monorail/core/alignment.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <vector>
 
-#include "monorail/core/alignment.hpp"
 #include "monorail/core/classical_motion.hpp"
 #include "monorail/core/imu_error_model.hpp"
 
@@ -53,8 +54,9 @@ struct AlignmentLimits {
 AlignmentLimits paperLimits() {
   const ImuErrorModel fog = ImuErrorModel::paperFibreOptic();
   const double g = normalGravity_mps2(kPaperSite.lat_rad, kPaperSite.h_m);
-  return {fog.deterministic.accel.bias.x() / g,
-          fog.deterministic.gyro.bias.x() / (wgs84::kEarthRate_radps * std::cos(kPaperSite.lat_rad))};
+  return {
+      fog.deterministic.accel.bias.x() / g,
+      fog.deterministic.gyro.bias.x() / (wgs84::kEarthRate_radps * std::cos(kPaperSite.lat_rad))};
 }
 
 class PaperAlignment : public ::testing::TestWithParam<double> {};
@@ -101,7 +103,8 @@ TEST(FineAlignment, RecoversFromAOneDegreeCoarseHeadingError) {
 TEST(CoarseAlignment, IsExactForPerfectSensors) {
   const StationaryOnEarth stand{kPaperSite, {3.0 * kDeg, 4.0 * kDeg, 100.0 * kDeg}};
   const ImuSample sample = stand.sample(0, kPeriod_ns);
-  const Eigen::Quaterniond q = coarseAlignment(sample.dv_b / 0.01, sample.dtheta_b / 0.01, kPaperSite.lat_rad);
+  const Eigen::Quaterniond q =
+      coarseAlignment(sample.dv_b / 0.01, sample.dtheta_b / 0.01, kPaperSite.lat_rad);
   EXPECT_LT(q.angularDistance(stand.truth(0).q_nb), 1e-9);
 }
 

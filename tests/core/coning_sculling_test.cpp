@@ -4,6 +4,8 @@
 // WT = 0.5 that is 5e-18, below double precision. So the per-update residuals are evaluated in
 // quadruple precision (__float128, 1.9e-34) through the same template the product runs in
 // double; full strapdown runs in double check the drift where double can resolve it (N <= 3).
+#include "monorail/core/coning_sculling.hpp"
+
 #include <gtest/gtest.h>
 #include <quadmath.h>
 
@@ -14,7 +16,6 @@
 #include <vector>
 
 #include "monorail/core/classical_motion.hpp"
-#include "monorail/core/coning_sculling.hpp"
 #include "monorail/core/strapdown.hpp"
 
 namespace Eigen {
@@ -70,14 +71,12 @@ TEST(ConingTable, FirstCoefficientWeighsTheSubsampleNextToTheLast) {
 
 TEST(Compensation, ConstantRateAndForceNeedNoConingOrScullingCorrection) {
   // GIVEN parallel sub-samples (a fixed axis and a fixed force): every cross product vanishes
-  const std::array<Eigen::Vector3d, 4> dtheta{Eigen::Vector3d(1e-3, 2e-3, -1e-3),
-                                              Eigen::Vector3d(1e-3, 2e-3, -1e-3),
-                                              Eigen::Vector3d(1e-3, 2e-3, -1e-3),
-                                              Eigen::Vector3d(1e-3, 2e-3, -1e-3)};
-  const std::array<Eigen::Vector3d, 4> dv{Eigen::Vector3d(0.1, 0.0, 0.2),
-                                          Eigen::Vector3d(0.1, 0.0, 0.2),
-                                          Eigen::Vector3d(0.1, 0.0, 0.2),
-                                          Eigen::Vector3d(0.1, 0.0, 0.2)};
+  const std::array<Eigen::Vector3d, 4> dtheta{
+      Eigen::Vector3d(1e-3, 2e-3, -1e-3), Eigen::Vector3d(1e-3, 2e-3, -1e-3),
+      Eigen::Vector3d(1e-3, 2e-3, -1e-3), Eigen::Vector3d(1e-3, 2e-3, -1e-3)};
+  const std::array<Eigen::Vector3d, 4> dv{
+      Eigen::Vector3d(0.1, 0.0, 0.2), Eigen::Vector3d(0.1, 0.0, 0.2),
+      Eigen::Vector3d(0.1, 0.0, 0.2), Eigen::Vector3d(0.1, 0.0, 0.2)};
   const auto out = compensate<double>(dtheta, dv);
   EXPECT_NEAR(out.coning_b.norm(), 0.0, 1e-20);
   EXPECT_NEAR(out.sculling_b.norm(), 0.0, 1e-18);
@@ -88,14 +87,19 @@ TEST(Compensation, ConstantRateAndForceNeedNoConingOrScullingCorrection) {
 
 // --- Closed forms in quadruple precision -----------------------------------------------
 
-Quad quadSin(Quad x) { return sinq(x); }
-Quad quadCos(Quad x) { return cosq(x); }
+Quad quadSin(Quad x) {
+  return sinq(x);
+}
+Quad quadCos(Quad x) {
+  return cosq(x);
+}
 
 /// Classical coning body-rate increment over [t1, t2] (as ClassicalConing, in quad).
 QuadVector coningIncrement(Quad a, Quad w, Quad t1, Quad t2) {
   const Quad sin_half = quadSin(a / 2);
   return {quadSin(a) * (quadCos(w * t2) - quadCos(w * t1)),
-          quadSin(a) * (quadSin(w * t2) - quadSin(w * t1)), -2 * sin_half * sin_half * w * (t2 - t1)};
+          quadSin(a) * (quadSin(w * t2) - quadSin(w * t1)),
+          -2 * sin_half * sin_half * w * (t2 - t1)};
 }
 
 /// The z component of the exact rotation vector of b(t2) relative to b(t1).
@@ -103,7 +107,8 @@ Quad exactConingRotationZ(Quad a, Quad w, Quad t1, Quad t2) {
   const Quad c = quadCos(a / 2);
   const Quad s = quadSin(a / 2);
   // q(t) = [c, s cos wt, s sin wt, 0]; the increment is q(t1)^* q(t2).
-  const Quad w0 = c * c + s * s * (quadCos(w * t1) * quadCos(w * t2) + quadSin(w * t1) * quadSin(w * t2));
+  const Quad w0 =
+      c * c + s * s * (quadCos(w * t1) * quadCos(w * t2) + quadSin(w * t1) * quadSin(w * t2));
   const Quad x = c * s * (quadCos(w * t2) - quadCos(w * t1));
   const Quad y = c * s * (quadSin(w * t2) - quadSin(w * t1));
   const Quad z = -s * s * (quadCos(w * t1) * quadSin(w * t2) - quadSin(w * t1) * quadCos(w * t2));
@@ -123,8 +128,10 @@ double measuredConingDrift(int n, double half_angle, double wt) {
     const Quad t0 = Quad(k) * Quad(0.37);  // arbitrary starts: the z residual is time-invariant
     std::vector<QuadVector> dtheta;
     std::vector<QuadVector> dv(static_cast<std::size_t>(n), QuadVector::Zero());
-    for (int i = 0; i < n; ++i) dtheta.push_back(coningIncrement(a, w, t0 + i * h, t0 + (i + 1) * h));
-    const auto out = compensate<Quad>(std::span<const QuadVector>(dtheta), std::span<const QuadVector>(dv));
+    for (int i = 0; i < n; ++i)
+      dtheta.push_back(coningIncrement(a, w, t0 + i * h, t0 + (i + 1) * h));
+    const auto out =
+        compensate<Quad>(std::span<const QuadVector>(dtheta), std::span<const QuadVector>(dv));
     drift += (exactConingRotationZ(a, w, t0, t0 + t_update) - out.rotationVector().z()) / t_update;
   }
   return static_cast<double>(drift / kUpdates);
@@ -152,7 +159,8 @@ INSTANTIATE_TEST_SUITE_P(OneToSixSubsamples, ConingDrift, ::testing::Range(1, 7)
 /// Sculling: rate W theta0 cos Wt about x, force A0 sin Wt along y. To first order in theta0
 /// the exact z velocity increment in b(t1) is theta0 A0 int sin(Wt) (sin Wt - sin Wt1) dt.
 Quad exactScullingVelocityZ(Quad theta0, Quad a0, Quad w, Quad t1, Quad t2) {
-  const Quad integral_sin_squared = (t2 - t1) / 2 - (quadSin(2 * w * t2) - quadSin(2 * w * t1)) / (4 * w);
+  const Quad integral_sin_squared =
+      (t2 - t1) / 2 - (quadSin(2 * w * t2) - quadSin(2 * w * t1)) / (4 * w);
   const Quad integral_sin = (quadCos(w * t1) - quadCos(w * t2)) / w;
   return theta0 * a0 * (integral_sin_squared - quadSin(w * t1) * integral_sin);
 }
@@ -179,9 +187,11 @@ double measuredScullingDrift(int n, double wt) {
       dtheta.push_back({theta0 * (quadSin(w * t2) - quadSin(w * t1)), 0, 0});
       dv.push_back({0, a0 * (quadCos(w * t1) - quadCos(w * t2)) / w, 0});
     }
-    const auto out = compensate<Quad>(std::span<const QuadVector>(dtheta), std::span<const QuadVector>(dv));
-    drift += (exactScullingVelocityZ(theta0, a0, w, t0, t0 + t_update) - out.velocityIncrement().z()) /
-             t_update;
+    const auto out =
+        compensate<Quad>(std::span<const QuadVector>(dtheta), std::span<const QuadVector>(dv));
+    drift +=
+        (exactScullingVelocityZ(theta0, a0, w, t0, t0 + t_update) - out.velocityIncrement().z()) /
+        t_update;
   }
   return static_cast<double>(drift / kPhases);
 }
@@ -208,7 +218,8 @@ const double kRate_radps = 2.0 * std::numbers::pi / (kUpdatesPerPeriod * 0.48);
 const double kWt = 2.0 * std::numbers::pi / kUpdatesPerPeriod;
 
 template <typename Motion>
-InertialNavState navigateInertial(const Motion& motion, int n, int updates, InertialNavState initial) {
+InertialNavState navigateInertial(const Motion& motion, int n, int updates,
+                                  InertialNavState initial) {
   Strapdown<InertialFrame> strapdown(n, initial);
   const std::int64_t h_ns = kUpdate_ns / n;
   for (std::int64_t k = 0; k < static_cast<std::int64_t>(updates) * n; ++k) {

@@ -1,9 +1,9 @@
+#include "monorail/core/earth.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
-
-#include "monorail/core/earth.hpp"
 
 namespace monorail::core {
 namespace {

@@ -1,8 +1,8 @@
+#include "monorail/core/imu_sample_checker.hpp"
+
 #include <gtest/gtest.h>
 
 #include <limits>
-
-#include "monorail/core/imu_sample_checker.hpp"
 
 namespace monorail::core {
 namespace {

@@ -1,9 +1,9 @@
+#include "monorail/core/rotation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
-
-#include "monorail/core/rotation.hpp"
 
 namespace monorail::core {
 namespace {

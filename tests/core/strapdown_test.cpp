@@ -1,3 +1,5 @@
+#include "monorail/core/strapdown.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 
 #include "monorail/core/classical_motion.hpp"
 #include "monorail/core/imu_error_model.hpp"
-#include "monorail/core/strapdown.hpp"
 
 namespace monorail::core {
 namespace {
@@ -27,8 +28,8 @@ EarthNavState navigateEarth(const Motion& motion, int subsamples) {
 
 double horizontalPositionError_m(const Geodetic& a, const Geodetic& b) {
   const double north = (a.lat_rad - b.lat_rad) * (meridianRadius_m(b.lat_rad) + b.h_m);
-  const double east = (a.lon_rad - b.lon_rad) * (primeVerticalRadius_m(b.lat_rad) + b.h_m) *
-                      std::cos(b.lat_rad);
+  const double east =
+      (a.lon_rad - b.lon_rad) * (primeVerticalRadius_m(b.lat_rad) + b.h_m) * std::cos(b.lat_rad);
   return std::hypot(north, east);
 }
 
@@ -83,7 +84,8 @@ TEST(Strapdown, InertialConstantAccelerationIntegratesExactly) {
   InertialNavState initial;
   Strapdown<InertialFrame> strapdown(2, initial);
   for (int k = 1; k <= 100; ++k) {
-    (void)strapdown.push(ImuSample{k * kPeriod_ns, Eigen::Vector3d::Zero(), {0.5 * 0.01, 0.0, 0.0}});
+    (void)strapdown.push(
+        ImuSample{k * kPeriod_ns, Eigen::Vector3d::Zero(), {0.5 * 0.01, 0.0, 0.0}});
   }
   EXPECT_NEAR(strapdown.state().v_i.x(), 0.5, 1e-14);
   EXPECT_NEAR(strapdown.state().p_i.x(), 0.25, 1e-14);

@@ -44,9 +44,9 @@ struct ClassicalConing {
 /// Classical sculling in the inertial frame: rate W theta0 cos Wt about x, specific force
 /// A0 sin Wt along y. The rectified velocity grows along z at A0 J1(theta0) on average.
 struct ClassicalSculling {
-  double angle_amplitude_rad = 0.0;  ///< theta0
-  double angular_rate_radps = 0.0;   ///< W
-  double accel_amplitude_mps2 = 0.0; ///< A0
+  double angle_amplitude_rad = 0.0;   ///< theta0
+  double angular_rate_radps = 0.0;    ///< W
+  double accel_amplitude_mps2 = 0.0;  ///< A0
 
   Eigen::Quaterniond attitude(double t_s) const;
   /// Exact inertial velocity at a whole number of periods after t = 0.

@@ -34,8 +34,8 @@ double normalGravity_mps2(double lat_rad, double h_m);
 
 /// The Earth-dependent quantities of one strapdown update, in the n frame (ENU).
 struct EarthQuantities {
-  double meridian_radius_m = 0.0;       ///< R_M
-  double prime_vertical_radius_m = 0.0; ///< R_N
+  double meridian_radius_m = 0.0;                        ///< R_M
+  double prime_vertical_radius_m = 0.0;                  ///< R_N
   Eigen::Vector3d omega_ie_n = Eigen::Vector3d::Zero();  ///< Earth rate, rad/s
   Eigen::Vector3d omega_en_n = Eigen::Vector3d::Zero();  ///< transport rate, rad/s
   Eigen::Vector3d g_n = Eigen::Vector3d::Zero();         ///< normal gravity vector, m/s^2

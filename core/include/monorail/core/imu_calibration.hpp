@@ -9,8 +9,9 @@
 namespace monorail::core {
 
 struct SensorCalibration {
-  Eigen::Vector3d bias = Eigen::Vector3d::Zero();          ///< rad/s (gyro) or m/s^2 (accel)
-  Eigen::Vector3d scale_factor = Eigen::Vector3d::Zero();  ///< per axis, dimensionless (1e-6 = 1 ppm)
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();  ///< rad/s (gyro) or m/s^2 (accel)
+  Eigen::Vector3d scale_factor =
+      Eigen::Vector3d::Zero();  ///< per axis, dimensionless (1e-6 = 1 ppm)
   /// Off-diagonal axis misalignment, rad; the diagonal is ignored.
   Eigen::Matrix3d misalignment = Eigen::Matrix3d::Zero();
 

@@ -23,8 +23,8 @@ struct ImuRejection {
 };
 
 struct ImuCheckLimits {
-  double max_gap_periods = 1.5;       ///< an interval over this many periods is a gap
-  double max_rate_radps = 20.0;       ///< beyond any crane's motion, within a FOG's range
+  double max_gap_periods = 1.5;  ///< an interval over this many periods is a gap
+  double max_rate_radps = 20.0;  ///< beyond any crane's motion, within a FOG's range
   double max_specific_force_mps2 = 200.0;
 };
 

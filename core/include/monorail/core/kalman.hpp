@@ -8,7 +8,7 @@ namespace monorail::core {
 
 template <int kMeasurementSize>
 struct MeasurementRecord {
-  Eigen::Matrix<double, kMeasurementSize, 1> innovation;                     ///< z - h(x)
+  Eigen::Matrix<double, kMeasurementSize, 1> innovation;                            ///< z - h(x)
   Eigen::Matrix<double, kMeasurementSize, kMeasurementSize> innovation_covariance;  ///< S
   double normalised_innovation_squared = 0.0;  ///< y' S^-1 y, chi-square with m dof
   bool accepted = false;                       ///< false when gated

@@ -16,18 +16,18 @@ namespace monorail::core {
 
 /// Navigation state on the rotating Earth: n is local-level East-North-Up.
 struct EarthNavState {
-  std::int64_t t_ns = 0;                                      ///< sensor time, ns
+  std::int64_t t_ns = 0;                                     ///< sensor time, ns
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();  ///< rotates b to n
-  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();              ///< ENU velocity, m/s
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();             ///< ENU velocity, m/s
   Geodetic position;
 };
 
 /// Navigation state in a non-rotating frame without gravity, for algorithm tests.
 struct InertialNavState {
-  std::int64_t t_ns = 0;                                      ///< ns
+  std::int64_t t_ns = 0;                                     ///< ns
   Eigen::Quaterniond q_ib = Eigen::Quaterniond::Identity();  ///< rotates b to i
-  Eigen::Vector3d v_i = Eigen::Vector3d::Zero();              ///< m/s
-  Eigen::Vector3d p_i = Eigen::Vector3d::Zero();              ///< m
+  Eigen::Vector3d v_i = Eigen::Vector3d::Zero();             ///< m/s
+  Eigen::Vector3d p_i = Eigen::Vector3d::Zero();             ///< m
 };
 
 /// One update on the rotating Earth (Savage 1998; Qin, "Inertial Navigation", ch. 4):
@@ -72,7 +72,9 @@ class Strapdown {
 
   /// `initial.t_ns` is the start of the first sample's interval.
   Strapdown(int subsamples, const State& initial, const ImuCalibration& calibration = {})
-      : subsamples_(subsamples), state_(initial), corrector_(calibration),
+      : subsamples_(subsamples),
+        state_(initial),
+        corrector_(calibration),
         last_sample_end_ns_(initial.t_ns) {}
 
   int subsamples() const { return subsamples_; }
