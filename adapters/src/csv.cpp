@@ -1,5 +1,6 @@
 #include "monorail/adapters/csv.hpp"
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -45,6 +46,29 @@ std::optional<double> parseFiniteDouble(std::string_view field) {
     return std::nullopt;
   }
   return value;
+}
+
+core::Result<core::Success> parseNumericRecord(std::string_view line, std::span<double> values,
+                                               std::span<const char* const> names,
+                                               const std::string& where) {
+  constexpr std::size_t kMaxColumns = 16;
+  std::array<std::string_view, kMaxColumns> fields;
+  const std::size_t count = splitFields(line, fields);
+  if (count != values.size()) {
+    return core::Error{where + ": expected " + std::to_string(values.size()) +
+                       " comma-separated fields, got " + std::to_string(count)};
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::optional<double> value = parseFiniteDouble(fields[i]);
+    if (!value) {
+      const std::string column =
+          i < names.size() ? " (" + std::string(names[i]) + ")" : std::string();
+      return core::Error{where + ": column " + std::to_string(i + 1) + column +
+                         ": expected a finite number, got " + quoteField(fields[i])};
+    }
+    values[i] = *value;
+  }
+  return core::Success{};
 }
 
 std::string quoteField(std::string_view field) {

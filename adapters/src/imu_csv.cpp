@@ -47,25 +47,14 @@ core::Result<std::optional<core::ImuSample>> ImuCsvReader::next() {
     if (isBlankOrComment(line)) {
       continue;
     }
-    std::array<std::string_view, kImuColumns> fields;
-    const std::size_t count = splitFields(line, fields);
-    if (count != kImuColumns) {
-      return core::Error{where() + ": expected " + std::to_string(kImuColumns) +
-                         " comma-separated fields, got " + std::to_string(count)};
-    }
     std::array<double, kImuColumns> values{};
-    for (std::size_t i = 0; i < kImuColumns; ++i) {
-      const std::optional<double> value = parseFiniteDouble(fields[i]);
-      if (!value) {
-        return core::Error{where() + ": column " + std::to_string(i + 1) + " (" +
-                           kImuColumnNames[i] + "): expected a finite number, got " +
-                           quoteField(fields[i])};
-      }
-      values[i] = *value;
+    if (auto parsed = parseNumericRecord(line, values, kImuColumnNames, where()); !parsed) {
+      return parsed.error();
     }
     if (std::abs(values[0]) > kMaxTime_s) {
-      return core::Error{where() + ": column 1 (t): expected a time within +-9.2e9 s, got " +
-                         quoteField(fields[0])};
+      std::string got;
+      appendDouble(got, values[0]);
+      return core::Error{where() + ": column 1 (t): expected a time within +-9.2e9 s, got " + got};
     }
     core::ImuSample sample;
     sample.t_ns = std::llround(values[0] * core::kNanosecondsPerSecond);

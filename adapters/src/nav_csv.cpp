@@ -91,20 +91,9 @@ core::Result<std::optional<NavCsvReader::Row>> NavCsvReader::next() {
     if (isBlankOrComment(line)) {
       continue;
     }
-    std::array<std::string_view, kColumns> fields;
-    const std::size_t count = splitFields(line, fields);
-    if (count != kColumns) {
-      return core::Error{where() + ": expected " + std::to_string(kColumns) +
-                         " comma-separated fields, got " + std::to_string(count)};
-    }
     std::array<double, kColumns> values{};
-    for (std::size_t i = 0; i < kColumns; ++i) {
-      const std::optional<double> value = parseFiniteDouble(fields[i]);
-      if (!value) {
-        return core::Error{where() + ": column " + std::to_string(i + 1) +
-                           ": expected a finite number, got " + quoteField(fields[i])};
-      }
-      values[i] = *value;
+    if (auto parsed = parseNumericRecord(line, values, {}, where()); !parsed) {
+      return parsed.error();
     }
     Row row;
     row.t_ns = std::llround(values[0] * core::kNanosecondsPerSecond);

@@ -66,7 +66,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRecord{"0.02,0,0,0,inf,0,0.098", "column 5 (dv_x): expected a finite number, got 'inf'"},
         BadRecord{"0.02,0,0,0,0,,0.098", "column 6 (dv_y): expected a finite number, got ''"},
         BadRecord{"1e300,0,0,0,0,0,0.098",
-                  "column 1 (t): expected a time within +-9.2e9 s, got '1e300'"},
+                  "column 1 (t): expected a time within +-9.2e9 s, got 1e+300"},
         BadRecord{"\x01\xff\xfe", "expected 7 comma-separated fields, got 1"}));
 
 TEST(ImuCsvReader, RejectsAWrongHeaderAndAnEmptyFile) {

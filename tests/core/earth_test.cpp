@@ -46,5 +46,18 @@ TEST(EarthQuantities, EarthRateLiesInTheNorthUpPlaneAndTransportRateFollowsVeloc
   EXPECT_LT(earth.g_n.z(), -9.80);
 }
 
+TEST(LatitudeTerms, ShiftByASmallStepEqualsTheTermsAtTheNewLatitude) {
+  // The series branch (below 1e-4 rad) and the fallback both agree with direct evaluation to
+  // a few units of rounding.
+  const LatitudeTerms start(39.9 * kDeg);
+  for (const double step : {1e-9, -3e-7, 1e-5, 0.99e-4, -2e-3}) {
+    const LatitudeTerms shifted = start.shiftedBy(step);
+    const LatitudeTerms direct(39.9 * kDeg + step);
+    EXPECT_NEAR(shifted.sin_lat, direct.sin_lat, 4e-16) << step;
+    EXPECT_NEAR(shifted.cos_lat, direct.cos_lat, 4e-16) << step;
+    EXPECT_NEAR(shifted.meridianRadius(), direct.meridianRadius(), 1e-8) << step;
+  }
+}
+
 }  // namespace
 }  // namespace monorail::core

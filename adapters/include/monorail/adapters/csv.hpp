@@ -22,6 +22,12 @@ std::size_t splitFields(std::string_view line, std::span<std::string_view> field
 /// NaN or infinity).
 std::optional<double> parseFiniteDouble(std::string_view field);
 
+/// Parses a record of exactly values.size() finite numbers into `values`. On failure the error
+/// starts with `where` ("file:line") and names the column, by `names` when given.
+core::Result<core::Success> parseNumericRecord(std::string_view line, std::span<double> values,
+                                               std::span<const char* const> names,
+                                               const std::string& where);
+
 /// A field shortened for an error message.
 std::string quoteField(std::string_view field);
 

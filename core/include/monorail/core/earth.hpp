@@ -24,6 +24,23 @@ inline constexpr double kSomiglianaConstant = 0.00193185265241;
 inline constexpr double kGravityRatioM = 0.00344978650684;
 }  // namespace wgs84
 
+/// The latitude terms every Earth quantity is built from, each computed once: the strapdown
+/// needs them at every update.
+struct LatitudeTerms {
+  double sin_lat;
+  double cos_lat;
+  double w;       ///< 1 - e^2 sin^2(lat)
+  double sqrt_w;  ///< sqrt(w)
+
+  explicit LatitudeTerms(double lat_rad);
+  LatitudeTerms(double sin_lat, double cos_lat);
+  /// The terms at lat + delta without new sine and cosine (the step of one update is tiny).
+  LatitudeTerms shiftedBy(double delta_lat_rad) const;
+  double meridianRadius() const;
+  double primeVerticalRadius() const;
+  double normalGravity(double h_m) const;
+};
+
 /// Meridian radius of curvature R_M, m.
 double meridianRadius_m(double lat_rad);
 /// Prime-vertical radius of curvature R_N, m.
@@ -39,12 +56,16 @@ struct EarthQuantities {
   Eigen::Vector3d omega_ie_n = Eigen::Vector3d::Zero();  ///< Earth rate, rad/s
   Eigen::Vector3d omega_en_n = Eigen::Vector3d::Zero();  ///< transport rate, rad/s
   Eigen::Vector3d g_n = Eigen::Vector3d::Zero();         ///< normal gravity vector, m/s^2
+  double tan_lat = 0.0;
+  double cos_lat = 1.0;
   Eigen::Vector3d omegaIn_n() const { return omega_ie_n + omega_en_n; }
 };
 
 EarthQuantities earthQuantities(const Geodetic& position, const Eigen::Vector3d& v_n);
+EarthQuantities earthQuantities(const LatitudeTerms& terms, double h_m, const Eigen::Vector3d& v_n);
 
 /// Rate of change of latitude, longitude and height for a velocity in ENU.
 Eigen::Vector3d geodeticRate(const Geodetic& position, const Eigen::Vector3d& v_n);
+Eigen::Vector3d geodeticRate(const LatitudeTerms& terms, double h_m, const Eigen::Vector3d& v_n);
 
 }  // namespace monorail::core
