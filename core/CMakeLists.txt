@@ -2,12 +2,14 @@
 add_library(monorail_core
   src/alignment.cpp
   src/classical_motion.cpp
+  src/crane_dynamics.cpp
   src/earth.cpp
   src/imu_calibration.cpp
   src/imu_error_model.cpp
   src/imu_sample_checker.cpp
   src/rotation.cpp
   src/strapdown.cpp
+  src/track_irregularity.cpp
 )
 target_include_directories(monorail_core PUBLIC include)
 target_link_libraries(monorail_core PUBLIC Eigen3::Eigen)

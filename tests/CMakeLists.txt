@@ -4,10 +4,12 @@ include(GoogleTest)
 add_executable(core_tests
   core/alignment_test.cpp
   core/coning_sculling_test.cpp
+  core/crane_dynamics_test.cpp
   core/earth_test.cpp
   core/imu_sample_checker_test.cpp
   core/rotation_test.cpp
   core/strapdown_test.cpp
+  core/track_irregularity_test.cpp
 )
 # libquadmath: the coning and sculling residuals are evaluated in quadruple precision.
 target_link_libraries(core_tests PRIVATE monorail_core GTest::gtest_main quadmath)
