@@ -24,6 +24,20 @@ double roughnessCoefficient_m3(int level) {
   return 16e-6 * std::pow(4.0, level - 1);
 }
 
+TrackIrregularityConfig defaultVerticalTrack() {
+  TrackIrregularityConfig config;
+  config.cutoff_frequency_per_m = 0.05;
+  return config;
+}
+
+TrackIrregularityConfig defaultLateralTrack() {
+  TrackIrregularityConfig config = defaultVerticalTrack();
+  config.roughness_level = 3;
+  config.joint_depth_m = 0.001;
+  config.suspension_sag_m = 0.0;
+  return config;
+}
+
 Result<Success> validate(const TrackIrregularityConfig& c) {
   if (c.roughness_level < 1 || c.roughness_level > 8) {
     return Error{"roughness_level: expected a level of Table 2, 1..8, got " +

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+
+#include "monorail/core/track_irregularity.hpp"
 
 namespace monorail::core {
 namespace {
@@ -18,6 +22,7 @@ CraneParameters undamped() {
   p.guide_damping_nspm = 0.0;
   p.mount_damping_nspm = 0.0;
   p.mount_lateral_damping_nspm = 0.0;
+  p.mount_roll_damping_nmsprad = 0.0;
   return p;
 }
 
@@ -97,13 +102,16 @@ TEST(CraneDynamics, StaysAtRestOnAFlatTrackAndDampsAVerticalVibration) {
   CraneState moving;
   moving.x(C::kCabHeave) = 0.05;
   moving.x(C::kCabPitch) = 0.02;
+  moving.x(C::kCabRoll) = 0.02;
   for (int k = 0; k < 20'000; ++k) moving = dynamics.step(moving, flat, flat, flat, kStep_s);
   // The vertical modes are damped by the mounts and wheels: after 20 s (60 periods of the
-  // slowest) less than 1e-3 of the start is left. (The hanging cab's pendulum roll stretches no
-  // link, so the model damps it not at all; no assertion on it here.)
+  // slowest) less than 1e-3 of the start is left. The roll is damped too, more slowly: the
+  // hanger pins give its pendulum mode (0.40 Hz) 5 % of critical, e^(-0.05 * 2.54 * 20) = 8 %
+  // after 20 s; the start also excites the sway mode, so only halving is asserted.
   EXPECT_LT(std::abs(moving.position(C::kCabHeave)), 5e-5);
   EXPECT_LT(std::abs(moving.position(C::kCabPitch)), 2e-5);
   EXPECT_LT(std::abs(moving.position(C::kUnitHeave)), 5e-5);
+  EXPECT_LT(std::abs(moving.position(C::kCabRoll)), 0.5 * 0.02);
 }
 
 TEST(CraneDynamics, RungeKuttaConvergesAtFourthOrder) {
@@ -125,6 +133,48 @@ TEST(CraneDynamics, RungeKuttaConvergesAtFourthOrder) {
   const double coarse = (run(5e-4) - reference).norm();
   const double fine = (run(2.5e-4) - reference).norm();
   EXPECT_NEAR(coarse / fine, 16.0, 1.5);
+}
+
+struct Range {
+  double low;
+  double high;
+};
+
+TEST(CraneVibration, StaysInThePapersRangesAt2MpsOnLevel6) {
+  // GIVEN the default crane on the default track at 2 m/s for 150 s (after 5 s to settle)
+  const CraneParameters p;
+  const CraneDynamics dynamics(p);
+  for (const std::uint64_t seed : {1, 2, 3, 4, 5}) {
+    const TrackIrregularity vertical(defaultVerticalTrack(), 400.0, seed);
+    const TrackIrregularity lateral(defaultLateralTrack(), 400.0, seed + 1000);
+    const auto input = [&](double t) {
+      return trackInput(p, vertical, lateral, 10.0 + 2.0 * t, 2.0);
+    };
+    CraneState state;
+    state.x(C::kCabHeave) = state.x(C::kUnitHeave) = input(0.0).z3_m;
+    Range heave{1e9, -1e9};
+    Range pitch{1e9, -1e9};
+    for (int k = 0; k < 155'000; ++k) {
+      const double t = k * kStep_s;
+      state = dynamics.step(state, input(t), input(t + 0.5 * kStep_s), input(t + kStep_s), kStep_s);
+      if (t < 5.0) continue;
+      heave = {std::min(heave.low, state.position(C::kCabHeave)),
+               std::max(heave.high, state.position(C::kCabHeave))};
+      pitch = {std::min(pitch.low, state.position(C::kCabPitch)),
+               std::max(pitch.high, state.position(C::kCabPitch))};
+    }
+    // THEN heave and pitch reach the paper's extremes (Figures 12 and 13: -0.18..0.19 m and
+    // -1.1..1.6 deg) within a factor of 1.5 either way
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    EXPECT_LT(heave.low, -0.18 / 1.5) << seed;
+    EXPECT_GT(heave.low, -0.18 * 1.5) << seed;
+    EXPECT_GT(heave.high, 0.19 / 1.5) << seed;
+    EXPECT_LT(heave.high, 0.19 * 1.5) << seed;
+    EXPECT_LT(pitch.low, -1.1 / 1.5 * kDeg) << seed;
+    EXPECT_GT(pitch.low, -1.1 * 1.5 * kDeg) << seed;
+    EXPECT_GT(pitch.high, 1.6 / 1.5 * kDeg) << seed;
+    EXPECT_LT(pitch.high, 1.6 * 1.5 * kDeg) << seed;
+  }
 }
 
 TEST(CraneParameters, ValidationNamesTheField) {

@@ -13,11 +13,12 @@
 // garbled "c 2 3 4" wheel damping is read as the four bearing wheels' c2 in parallel, 4 c2,
 // matching the stiffness 4 k2.
 //
-// Lateral/roll plane, the same way: y1 (cab sway at its centre of mass), gamma (cab roll about
-// its centre of mass), y2 (driving unit sway); the guide wheels (k4, c4, four of them) hold the
-// driving unit on the track's lateral irregularity y3; the mounts (k5y, c5y) sit a height
-// `mount_height_m` above the cab's centre of mass, so sway and roll couple as in a pendulum,
-// and gravity restores the hanging cab.
+// Lateral plane with roll and yaw, the same way: y1 (cab sway at its centre of mass), gamma
+// (cab roll), psi1 (cab yaw), y2 and psi2 (driving unit sway and yaw). Two guide wheels in front
+// and two behind, half a guide base either side of the unit's centre (k4, c4 each), hold it on
+// the track's lateral irregularity there; the hanger links, two fore at a1 and two aft at a2
+// (k5y, c5y each laterally), sit `mount_height_m` above the cab's centre of mass, so sway and
+// roll couple as in a pendulum and gravity restores the hanging cab.
 #include <Eigen/Core>
 
 #include "monorail/core/result.hpp"
@@ -25,17 +26,24 @@
 namespace monorail::core {
 
 /// Defaults for a DC280-160Y class diesel monorail crane; the paper gives no values, so each
-/// is an assumption stated beside it. Not yet fitted to the paper's Figures 12 and 13 (issue 3
-/// is open): on the standard level-6 track at 2 m/s they give a cab heave of -0.45..0.44 m
-/// absolute (-0.13..0.13 m relative to the track) and a pitch of -6.7..6.2 deg, with a
-/// physically impossible 16 m/s^2 RMS cab acceleration from the track's short waves.
+/// is an assumption stated beside it. The mount arms were fitted to the paper's Figures 12 and
+/// 13: on the crane's default track (level 6, corner n00 = 0.05 1/m, lateral level 3) at 2 m/s
+/// five seeds give a cab heave of -0.157..-0.193 m to 0.175..0.220 m and a pitch of
+/// -1.12..-1.30 deg to 1.12..1.40 deg (paper: -0.18..0.19 m, -1.1..1.6 deg). The price, stated
+/// plainly: level 6 is far rougher than a steel beam, and the cab's vertical acceleration is
+/// about 5 m/s^2 RMS.
 struct CraneParameters {
   double cab_mass_kg = 1200.0;            ///< m1: a steel driver's cab with driver and desk
   double driving_unit_mass_kg = 1500.0;   ///< m2: frame, 2 driving wheel pairs, motors, brakes
   double cab_pitch_inertia_kgm2 = 950.0;  ///< Jy: box 2.5 m long, 1.8 m high, uniform
   double cab_roll_inertia_kgm2 = 560.0;   ///< Jx: box 1.2 m wide, 1.8 m high, uniform
-  double fore_mount_arm_m = 0.9;          ///< a1: centre of mass to the fore mount
-  double aft_mount_arm_m = 0.6;           ///< a2: to the aft mount (the cab is not symmetric)
+  double cab_yaw_inertia_kgm2 = 770.0;    ///< Jz: box 2.5 m long, 1.2 m wide, uniform
+  double unit_yaw_inertia_kgm2 = 500.0;   ///< the driving unit as a 2 m long uniform bar
+  double wheelbase_m = 1.2;               ///< span of the bearing wheel pairs along the track
+  int bearing_wheel_pairs = 4;            ///< evenly over the wheelbase; they average the track
+  double guide_half_base_m = 0.6;         ///< centre of the unit to the front (rear) guide wheels
+  double fore_mount_arm_m = 1.1;          ///< a1: centre of mass to the fore hanger pair
+  double aft_mount_arm_m = 0.4;           ///< a2: to the aft pair; seat, desk and door sit aft
   double mount_height_m = 1.1;            ///< from the cab's centre of mass up to the mounts
   double wheel_stiffness_npm = 4.0e6;     ///< k2: polyurethane bearing wheel, radial
   double wheel_damping_nspm = 4.0e3;      ///< c2
@@ -43,20 +51,33 @@ struct CraneParameters {
   double guide_damping_nspm = 3.0e3;      ///< c4
   double mount_stiffness_npm = 1.2e5;     ///< k5: each of the rubber-bushed hanger links, vertical
   double mount_damping_nspm = 2.5e3;      ///< c5
-  double mount_lateral_stiffness_npm = 4.0e4;  ///< k5y: each hanger link, lateral
-  double mount_lateral_damping_nspm = 1.5e3;   ///< c5y
+  double mount_lateral_stiffness_npm = 4.0e4;  ///< k5y: each of the four hanger links, lateral
+  double mount_lateral_damping_nspm = 1.5e3;   ///< c5y: each
+  /// Friction in the hanger pins against the cab's swing relative to the unit, taken as 5 % of
+  /// critical for the pendulum mode (0.40 Hz): 2 * 0.05 * sqrt(m g h (Jx + m h^2)).
+  double mount_roll_damping_nmsprad = 510.0;
 };
 
 Result<Success> validate(const CraneParameters& parameters);
 
-/// Track displacement under the driving unit at one instant: vertical (z3) and lateral (y3),
-/// with their rates of change.
+/// Track displacement under the driving unit at one instant, with rates of change: vertical
+/// (z3, the mean under the bearing wheels) and lateral at the front and rear guide wheels.
 struct TrackInput {
   double z3_m = 0.0;
   double z3_rate_mps = 0.0;
-  double y3_m = 0.0;
-  double y3_rate_mps = 0.0;
+  double y3_front_m = 0.0;
+  double y3_front_rate_mps = 0.0;
+  double y3_rear_m = 0.0;
+  double y3_rear_rate_mps = 0.0;
 };
+
+class TrackIrregularity;
+
+/// What the driving unit meets at chainage s, moving at `speed_mps`: the vertical profile
+/// averaged over its bearing wheels (which filters the short waves a single point would feel)
+/// and the lateral profile at its guide wheels.
+TrackInput trackInput(const CraneParameters& parameters, const TrackIrregularity& vertical,
+                      const TrackIrregularity& lateral, double s_m, double speed_mps);
 
 /// State of both planes: positions then velocities.
 struct CraneState {
@@ -65,9 +86,11 @@ struct CraneState {
   static constexpr int kUnitHeave = 2;
   static constexpr int kCabSway = 3;
   static constexpr int kCabRoll = 4;
-  static constexpr int kUnitSway = 5;
-  static constexpr int kCoordinates = 6;
-  static_assert(kUnitSway + 1 == kCoordinates);
+  static constexpr int kCabYaw = 5;
+  static constexpr int kUnitSway = 6;
+  static constexpr int kUnitYaw = 7;
+  static constexpr int kCoordinates = 8;
+  static_assert(kUnitYaw + 1 == kCoordinates);
   using Vector = Eigen::Matrix<double, 2 * kCoordinates, 1>;
 
   Vector x = Vector::Zero();  ///< [q; q'] in m, rad, m/s, rad/s

@@ -8,8 +8,8 @@
 //   dz/dt = 2 pi [n0 sqrt(Gq(n0) u) w(t) - f0 z],   f0 = n00 u,
 // whose one-sided spatial spectrum is Gq(n) = Gq(n0) n0^2 / (n^2 + n00^2) when w is scaled so
 // that Gq(n0) is the one-sided density at n0 (ISO 8608); the stationary variance is then
-// pi n0^2 Gq(n0) / (2 n00): sigma = 0.153 m for level 6. The track is a fixed object, so the profile is drawn once
-// along the chainage and every pass of the crane meets the same bumps.
+// pi n0^2 Gq(n0) / (2 n00): sigma = 0.153 m for level 6. The track is a fixed object, so the
+// profile is drawn once along the chainage and every pass of the crane meets the same bumps.
 //
 // A suspended I-beam track adds to this what the road model lacks:
 // - beam joints every beam length, where the ends of two beams meet with a V-shaped gap: a
@@ -41,6 +41,14 @@ struct TrackIrregularityConfig {
   double suspension_spacing_m = 3.0;
   double suspension_sag_m = 0.004;
 };
+
+/// The crane's default track: level 6 as the paper chose, but with the spectrum's corner at
+/// 0.05 1/m (20 m) instead of a road's 0.011 1/m (90 m): the chains are set to the surveyed
+/// grade line at installation, which removes the longer waves. Only with that does the cab's
+/// heave stay near the paper's range; with the road's corner it reaches -0.45..0.44 m.
+TrackIrregularityConfig defaultVerticalTrack();
+/// Lateral alignment: level 3 (sigma 9 mm), held by the guide wheels; no sag, small joints.
+TrackIrregularityConfig defaultLateralTrack();
 
 /// Checks every field; the error names the field and its allowed range.
 Result<Success> validate(const TrackIrregularityConfig& config);
