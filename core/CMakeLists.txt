@@ -1,6 +1,7 @@
 # The numerics. Eigen and the C++ standard library only: no DDS, files or logging.
 add_library(monorail_core
   src/alignment.cpp
+  src/cab_trajectory.cpp
   src/classical_motion.cpp
   src/crane_dynamics.cpp
   src/earth.cpp
@@ -8,7 +9,9 @@ add_library(monorail_core
   src/imu_error_model.cpp
   src/imu_sample_checker.cpp
   src/rotation.cpp
+  src/speed_profile.cpp
   src/strapdown.cpp
+  src/track_geometry.cpp
   src/track_irregularity.cpp
 )
 target_include_directories(monorail_core PUBLIC include)

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(core_tests
   core/alignment_test.cpp
+  core/cab_trajectory_test.cpp
   core/coning_sculling_test.cpp
   core/crane_dynamics_test.cpp
   core/earth_test.cpp

@@ -1,0 +1,82 @@
+#pragma once
+// The truth of a simulated run: where the driver's cab (and the IMU at its centre of mass) is,
+// how it is turned, and what a perfect IMU in it measures.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "monorail/core/crane_dynamics.hpp"
+#include "monorail/core/imu_sample.hpp"
+#include "monorail/core/jet.hpp"
+#include "monorail/core/speed_profile.hpp"
+#include "monorail/core/strapdown.hpp"
+#include "monorail/core/track_geometry.hpp"
+#include "monorail/core/track_irregularity.hpp"
+
+namespace monorail::core {
+
+/// The crane's vibration along a run: the multi-body model integrated at fixed steps, read
+/// back between steps by cubic Hermite interpolation of each coordinate and its rate, so that
+/// positions, rates and accelerations are one consistent piecewise polynomial.
+class CabVibration {
+ public:
+  static constexpr double kStep_s = 1e-3;  ///< 1 kHz, the knots of the interpolation
+
+  /// Integrates from t = 0 to `duration_s`, the crane starting at rest on the track.
+  CabVibration(const CraneParameters& parameters, const TrackIrregularity& vertical,
+               const TrackIrregularity& lateral, const SpeedProfile& profile, double duration_s);
+
+  /// One generalised coordinate (CraneState::k...) at t, with its derivatives.
+  Jet coordinate(int index, double t_s) const;
+
+ private:
+  std::vector<CraneState> knots_;
+};
+
+/// The cab's kinematics in the anchor's ENU frame a (fixed to the Earth).
+struct CabKinematics {
+  Eigen::Matrix3d c_ab;        ///< body to anchor ENU
+  Eigen::Vector3d omega_ab_b;  ///< rad/s, body relative to a (= to the Earth), in b
+  Eigen::Vector3d p_a;         ///< m
+  Eigen::Vector3d v_a;         ///< m/s
+  Eigen::Vector3d a_a;         ///< m/s^2, relative to a
+};
+
+class CabTrajectory {
+ public:
+  /// `vibration` may be null for a run on a perfect track; the cab's centre of mass hangs
+  /// `hang_m` below the rail's centre line, from a driving unit of `wheelbase_m`.
+  CabTrajectory(const TrackGeometry& geometry, const SpeedProfile& profile,
+                const CabVibration* vibration, double hang_m, double wheelbase_m);
+
+  CabKinematics at(double t_s) const;
+  /// The navigation truth: geodetic position, ENU velocity and q_nb.
+  EarthNavState truth(std::int64_t t_ns) const;
+  double chainage_m(double t_s) const { return profile_.chainage(t_s).value; }
+  double speed_mps(double t_s) const { return profile_.chainage(t_s).first; }
+  const TrackGeometry& geometry() const { return geometry_; }
+
+ private:
+  const TrackGeometry& geometry_;
+  const SpeedProfile& profile_;
+  const CabVibration* vibration_;
+  double hang_m_;
+  double wheelbase_m_;
+};
+
+/// A perfect IMU at the cab's centre of mass: increments of body rate (Earth rate included)
+/// and specific force (gravity and Coriolis included), by five-point Gauss-Legendre
+/// quadrature over each 1 ms piece between the vibration's knots.
+class ImuSynthesizer {
+ public:
+  explicit ImuSynthesizer(const CabTrajectory& trajectory);
+  ImuSample sample(std::int64_t t_start_ns, std::int64_t t_end_ns) const;
+  /// Body rate and specific force at one instant.
+  void measure(double t_s, Eigen::Vector3d& omega_ib_b, Eigen::Vector3d& f_b) const;
+
+ private:
+  const CabTrajectory& trajectory_;
+  Eigen::Vector3d omega_ie_a_;
+};
+
+}  // namespace monorail::core

@@ -1,0 +1,180 @@
+#include "monorail/core/cab_trajectory.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "monorail/core/rotation.hpp"
+
+namespace monorail::core {
+
+namespace {
+
+using C = CraneState;
+
+constexpr std::array<double, 5> kNodes{-0.9061798459386640, -0.5384693101056831, 0.0,
+                                       0.5384693101056831, 0.9061798459386640};
+constexpr std::array<double, 5> kWeights{0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                         0.4786286704993665, 0.2369268850561891};
+
+JetMatrix3 eulerMatrix(const Jet& roll, const Jet& pitch, const Jet& yaw) {
+  // Rz(yaw) Ry(-pitch) Rx(roll), the body convention, multiplied out.
+  const Jet cr = cos(roll), sr = sin(roll);
+  const Jet cp = cos(pitch), sp = sin(pitch);
+  const Jet cy = cos(yaw), sy = sin(yaw);
+  JetMatrix3 c;
+  c << cy * cp, -cy * sp * sr - sy * cr, -cy * sp * cr + sy * sr,  //
+      sy * cp, -sy * sp * sr + cy * cr, -sy * sp * cr - cy * sr,   //
+      sp, cp * sr, cp * cr;
+  return c;
+}
+
+Eigen::Matrix3d values(const JetMatrix3& m) {
+  Eigen::Matrix3d out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out(i, j) = m(i, j).value;
+  return out;
+}
+
+Eigen::Matrix3d rates(const JetMatrix3& m) {
+  Eigen::Matrix3d out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out(i, j) = m(i, j).first;
+  return out;
+}
+
+}  // namespace
+
+CabVibration::CabVibration(const CraneParameters& parameters, const TrackIrregularity& vertical,
+                           const TrackIrregularity& lateral, const SpeedProfile& profile,
+                           double duration_s) {
+  const CraneDynamics dynamics(parameters);
+  const auto input = [&](double t) {
+    const Jet s = profile.chainage(t);
+    return trackInput(parameters, vertical, lateral, s.value, s.first);
+  };
+  CraneState state;
+  // At rest on the track: the cab and the unit where the track holds them.
+  const TrackInput start = input(0.0);
+  state.x(C::kCabHeave) = state.x(C::kUnitHeave) = start.z3_m;
+  state.x(C::kUnitSway) = state.x(C::kCabSway) = 0.5 * (start.y3_front_m + start.y3_rear_m);
+  const auto steps = static_cast<std::size_t>(std::ceil(duration_s / kStep_s)) + 1;
+  knots_.reserve(steps + 1);
+  knots_.push_back(state);
+  for (std::size_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * kStep_s;
+    state = dynamics.step(state, input(t), input(t + 0.5 * kStep_s), input(t + kStep_s), kStep_s);
+    knots_.push_back(state);
+  }
+}
+
+Jet CabVibration::coordinate(int index, double t_s) const {
+  const double position = std::clamp(t_s / kStep_s, 0.0, static_cast<double>(knots_.size() - 2));
+  const auto k = std::min(static_cast<std::size_t>(position), knots_.size() - 2);
+  const double tau = position - static_cast<double>(k);
+  const double h = kStep_s;
+  const double x0 = knots_[k].position(index);
+  const double v0 = knots_[k].rate(index) * h;
+  const double x1 = knots_[k + 1].position(index);
+  const double v1 = knots_[k + 1].rate(index) * h;
+  // Cubic Hermite basis and its derivatives in tau.
+  const double t2 = tau * tau;
+  const double t3 = t2 * tau;
+  const double value = (2 * t3 - 3 * t2 + 1) * x0 + (t3 - 2 * t2 + tau) * v0 +
+                       (-2 * t3 + 3 * t2) * x1 + (t3 - t2) * v1;
+  const double first = (6 * t2 - 6 * tau) * x0 + (3 * t2 - 4 * tau + 1) * v0 +
+                       (-6 * t2 + 6 * tau) * x1 + (3 * t2 - 2 * tau) * v1;
+  const double second =
+      (12 * tau - 6) * x0 + (6 * tau - 4) * v0 + (-12 * tau + 6) * x1 + (6 * tau - 2) * v1;
+  return {value, first / h, second / (h * h)};
+}
+
+CabTrajectory::CabTrajectory(const TrackGeometry& geometry, const SpeedProfile& profile,
+                             const CabVibration* vibration, double hang_m, double wheelbase_m)
+    : geometry_(geometry),
+      profile_(profile),
+      vibration_(vibration),
+      hang_m_(hang_m),
+      wheelbase_m_(wheelbase_m) {}
+
+CabKinematics CabTrajectory::at(double t_s) const {
+  const TrackPose pose = geometry_.pose(profile_.chainage(t_s), wheelbase_m_);
+  const auto vibration = [&](int index) {
+    return vibration_ != nullptr ? vibration_->coordinate(index, t_s) : Jet(0.0);
+  };
+  // The cab hangs below the rail and moves on its suspension in the track frame.
+  JetVector3 offset_t;
+  offset_t << Jet(0.0), vibration(C::kCabSway), vibration(C::kCabHeave) - Jet(hang_m_);
+  const JetVector3 p_a = pose.p_a + pose.c_at * offset_t;
+  const JetMatrix3 c_ab = pose.c_at * eulerMatrix(vibration(C::kCabRoll), vibration(C::kCabPitch),
+                                                  vibration(C::kCabYaw));
+  CabKinematics out;
+  out.c_ab = values(c_ab);
+  // C' = C [omega x]: the body rate is the axial vector of C^T C'.
+  const Eigen::Matrix3d omega_skew = out.c_ab.transpose() * rates(c_ab);
+  out.omega_ab_b = 0.5 * Eigen::Vector3d(omega_skew(2, 1) - omega_skew(1, 2),
+                                         omega_skew(0, 2) - omega_skew(2, 0),
+                                         omega_skew(1, 0) - omega_skew(0, 1));
+  for (int axis = 0; axis < 3; ++axis) {
+    out.p_a(axis) = p_a(axis).value;
+    out.v_a(axis) = p_a(axis).first;
+    out.a_a(axis) = p_a(axis).second;
+  }
+  return out;
+}
+
+EarthNavState CabTrajectory::truth(std::int64_t t_ns) const {
+  const CabKinematics k = at(secondsFromNanoseconds(t_ns));
+  EarthNavState state;
+  state.t_ns = t_ns;
+  state.position = geometry_.geodetic(k.p_a);
+  const Eigen::Matrix3d c_na = geometry_.localFromAnchor(state.position);
+  state.v_n = c_na * k.v_a;
+  state.q_nb = Eigen::Quaterniond(c_na * k.c_ab).normalized();
+  return state;
+}
+
+ImuSynthesizer::ImuSynthesizer(const CabTrajectory& trajectory) : trajectory_(trajectory) {
+  const double lat = trajectory.geometry().anchor().lat_rad;
+  // Earth rate is constant in any Earth-fixed frame; in the anchor's ENU frame it is this.
+  omega_ie_a_ = {0.0, wgs84::kEarthRate_radps * std::cos(lat),
+                 wgs84::kEarthRate_radps * std::sin(lat)};
+}
+
+void ImuSynthesizer::measure(double t_s, Eigen::Vector3d& omega_ib_b, Eigen::Vector3d& f_b) const {
+  const CabKinematics k = trajectory_.at(t_s);
+  const Eigen::Matrix3d c_ba = k.c_ab.transpose();
+  omega_ib_b = c_ba * omega_ie_a_ + k.omega_ab_b;
+  // Specific force = acceleration relative to inertial space minus gravitation; in an Earth-
+  // fixed frame with normal gravity (which holds the centrifugal term): a + 2 omega x v - g.
+  const Geodetic position = trajectory_.geometry().geodetic(k.p_a);
+  const Eigen::Matrix3d c_an = trajectory_.geometry().localFromAnchor(position).transpose();
+  const Eigen::Vector3d g_a =
+      c_an * Eigen::Vector3d(0.0, 0.0, -normalGravity_mps2(position.lat_rad, position.h_m));
+  f_b = c_ba * (k.a_a + 2.0 * omega_ie_a_.cross(k.v_a) - g_a);
+}
+
+ImuSample ImuSynthesizer::sample(std::int64_t t_start_ns, std::int64_t t_end_ns) const {
+  ImuSample out;
+  out.t_ns = t_end_ns;
+  // Pieces end on the vibration's knots (multiples of 1 ms), where its accelerations jump.
+  constexpr std::int64_t kKnot_ns = 1'000'000;
+  std::int64_t piece_start = t_start_ns;
+  while (piece_start < t_end_ns) {
+    const std::int64_t next_knot = (piece_start / kKnot_ns + 1) * kKnot_ns;
+    const std::int64_t piece_end = std::min(next_knot, t_end_ns);
+    const double a = secondsFromNanoseconds(piece_start);
+    const double half = 0.5 * secondsFromNanoseconds(piece_end - piece_start);
+    for (std::size_t i = 0; i < kNodes.size(); ++i) {
+      Eigen::Vector3d omega_ib_b;
+      Eigen::Vector3d f_b;
+      measure(a + half * (1.0 + kNodes[i]), omega_ib_b, f_b);
+      out.dtheta_b += kWeights[i] * half * omega_ib_b;
+      out.dv_b += kWeights[i] * half * f_b;
+    }
+    piece_start = piece_end;
+  }
+  return out;
+}
+
+}  // namespace monorail::core
