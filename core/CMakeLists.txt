@@ -8,7 +8,9 @@ add_library(monorail_core
   src/imu_calibration.cpp
   src/imu_error_model.cpp
   src/imu_sample_checker.cpp
+  src/rfid_model.cpp
   src/rotation.cpp
+  src/simulation.cpp
   src/speed_profile.cpp
   src/strapdown.cpp
   src/track_geometry.cpp

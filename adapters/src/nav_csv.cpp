@@ -68,14 +68,18 @@ core::Result<NavCsvReader> NavCsvReader::open(const std::string& path) {
       continue;
     }
     if (line == kEarthNavCsvHeader) {
-      return NavCsvReader(std::move(reader), Frame::kEarth);
+      return NavCsvReader(std::move(reader), Frame::kEarth, false);
     }
     if (line == kInertialNavCsvHeader) {
-      return NavCsvReader(std::move(reader), Frame::kInertial);
+      return NavCsvReader(std::move(reader), Frame::kInertial, false);
+    }
+    if (line == kTruthCsvHeader) {
+      return NavCsvReader(std::move(reader), Frame::kEarth, true);
     }
     return core::Error{path + ":" + std::to_string(reader.lineNumber()) +
-                       ": expected the header '" + kEarthNavCsvHeader + "' or '" +
-                       kInertialNavCsvHeader + "', got " + quoteField(line)};
+                       ": expected the header '" + kEarthNavCsvHeader + "', '" +
+                       kInertialNavCsvHeader + "' or '" + kTruthCsvHeader + "', got " +
+                       quoteField(line)};
   }
   return core::Error{path + ": empty file; expected a navigation header"};
 }
@@ -85,16 +89,25 @@ std::string NavCsvReader::where() const {
 }
 
 core::Result<std::optional<NavCsvReader::Row>> NavCsvReader::next() {
-  constexpr std::size_t kColumns = 11;
   std::string_view line;
   while (lines_.next(line)) {
     if (isBlankOrComment(line)) {
       continue;
     }
-    std::array<double, kColumns> values{};
-    if (auto parsed = parseNumericRecord(line, values, {}, where()); !parsed) {
+    // Truth rows carry chainage and speed after the time, and position before velocity.
+    std::array<double, 13> fields{};
+    const std::size_t columns = truth_ ? 13 : 11;
+    if (auto parsed = parseNumericRecord(line, std::span(fields.data(), columns), {}, where());
+        !parsed) {
       return parsed.error();
     }
+    const std::array<double, 11> values =
+        truth_ ? std::array<double, 11>{fields[0], fields[3],  fields[4],  fields[5],
+                                        fields[6], fields[10], fields[11], fields[12],
+                                        fields[7], fields[8],  fields[9]}
+               : std::array<double, 11>{fields[0], fields[1], fields[2], fields[3],
+                                        fields[4], fields[5], fields[6], fields[7],
+                                        fields[8], fields[9], fields[10]};
     Row row;
     row.t_ns = std::llround(values[0] * core::kNanosecondsPerSecond);
     row.q_nb = Eigen::Quaterniond(values[1], values[2], values[3], values[4]);

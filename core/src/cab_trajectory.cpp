@@ -54,10 +54,13 @@ CabVibration::CabVibration(const CraneParameters& parameters, const TrackIrregul
     return trackInput(parameters, vertical, lateral, s.value, s.first);
   };
   CraneState state;
-  // At rest on the track: the cab and the unit where the track holds them.
+  // At rest on the track, in equilibrium: the unit where the wheels hold it, turned to the
+  // chord of its guide wheels, and the cab hanging straight below it.
   const TrackInput start = input(0.0);
   state.x(C::kCabHeave) = state.x(C::kUnitHeave) = start.z3_m;
   state.x(C::kUnitSway) = state.x(C::kCabSway) = 0.5 * (start.y3_front_m + start.y3_rear_m);
+  state.x(C::kUnitYaw) = state.x(C::kCabYaw) =
+      (start.y3_front_m - start.y3_rear_m) / (2.0 * parameters.guide_half_base_m);
   const auto steps = static_cast<std::size_t>(std::ceil(duration_s / kStep_s)) + 1;
   knots_.reserve(steps + 1);
   knots_.push_back(state);

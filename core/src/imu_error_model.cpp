@@ -20,6 +20,21 @@ ImuErrorModel ImuErrorModel::paperFibreOptic() {
   return model;
 }
 
+ImuErrorModel ImuErrorModel::tacticalMems() {
+  ImuErrorModel model;
+  model.deterministic.gyro.bias = Eigen::Vector3d(10.0, -8.0, 6.0) * kRadPerDegPerHour;
+  model.deterministic.accel.bias = Eigen::Vector3d(2000.0, -1500.0, 1800.0) * kMicroG_mps2;
+  model.deterministic.gyro.scale_factor = Eigen::Vector3d(500e-6, -400e-6, 300e-6);
+  model.deterministic.accel.scale_factor = Eigen::Vector3d(-300e-6, 500e-6, 400e-6);
+  model.deterministic.gyro.misalignment << 0.0, 1e-3, -0.8e-3, -1e-3, 0.0, 0.6e-3, 0.9e-3, -0.7e-3,
+      0.0;
+  model.deterministic.accel.misalignment << 0.0, -0.8e-3, 1e-3, 0.7e-3, 0.0, -0.9e-3, -1e-3, 0.5e-3,
+      0.0;
+  model.gyro_noise_radps = 0.15 * std::numbers::pi / 180.0;
+  model.accel_noise_mps2 = 2000.0 * kMicroG_mps2;
+  return model;
+}
+
 double GaussianSource::uniformOpenZero() {
   // 53 random bits in (0, 1]: never zero, so the logarithm below is finite.
   return (static_cast<double>(engine_() >> 11) + 1.0) * 0x1.0p-53;

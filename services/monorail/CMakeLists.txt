@@ -4,6 +4,7 @@ find_package(CLI11 2.1 CONFIG REQUIRED)
 add_executable(monorail
   main.cpp
   compare_command.cpp
+  simulate_command.cpp
   sins_command.cpp
   synth_command.cpp
 )

@@ -40,6 +40,13 @@ struct SynthOptions {
 };
 int runSynth(const SynthOptions& options);
 
+struct SimulateOptions {
+  std::string scenario_path;
+  std::uint64_t seed = 1;
+  std::string out_dir;
+};
+int runSimulate(const SimulateOptions& options);
+
 struct CompareOptions {
   std::string nav_path;
   std::string truth_path;

@@ -1,4 +1,4 @@
-// monorail: the offline tool. Subcommands: sins, synth, compare.
+// monorail: the offline tool. Subcommands: sins, synth, simulate, compare.
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
@@ -50,6 +50,14 @@ void addSynth(CLI::App& app, monorail::tool::SynthOptions& options) {
       ->required();
 }
 
+void addSimulate(CLI::App& app, monorail::tool::SimulateOptions& options) {
+  CLI::App* simulate =
+      app.add_subcommand("simulate", "Simulated run of the crane: IMU, RFID, truth");
+  simulate->add_option("--scenario", options.scenario_path, "scenario file (TOML)")->required();
+  simulate->add_option("--seed", options.seed, "random seed")->required();
+  simulate->add_option("--out-dir", options.out_dir, "folder for the output files")->required();
+}
+
 void addCompare(CLI::App& app, monorail::tool::CompareOptions& options) {
   CLI::App* compare = app.add_subcommand("compare", "Errors of a navigation file against truth");
   compare->add_option("--nav", options.nav_path, "navigation (NAV CSV)")->required();
@@ -63,9 +71,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   monorail::tool::SinsOptions sins;
   monorail::tool::SynthOptions synth;
+  monorail::tool::SimulateOptions simulate;
   monorail::tool::CompareOptions compare;
   addSins(app, sins);
   addSynth(app, synth);
+  addSimulate(app, simulate);
   addCompare(app, compare);
   try {
     app.parse(argc, argv);
@@ -75,5 +85,6 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("sins")) return monorail::tool::runSins(sins);
   if (app.got_subcommand("synth")) return monorail::tool::runSynth(synth);
+  if (app.got_subcommand("simulate")) return monorail::tool::runSimulate(simulate);
   return monorail::tool::runCompare(compare);
 }

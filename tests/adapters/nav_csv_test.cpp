@@ -41,6 +41,20 @@ TEST(NavCsv, EarthRowsRoundTripBitForBit) {
   EXPECT_EQ(row.value()->position.z(), state.position.h_m);
 }
 
+TEST(NavCsvReader, ReadsTheSimulatorsTruthAsAnEarthFile) {
+  testing::ScratchDirectory dir;
+  const auto path = dir.file("truth.csv", std::string(kTruthCsvHeader) +
+                                              "\n1.5,12.5,2,1,0,0,0,39.9,116.3,-1.4,2,0.1,0.01\n");
+  auto reader = NavCsvReader::open(path);
+  ASSERT_TRUE(reader);
+  EXPECT_EQ(reader.value().frame(), NavCsvReader::Frame::kEarth);
+  auto row = reader.value().next();
+  ASSERT_TRUE(row && row.value());
+  EXPECT_EQ(row.value()->t_ns, 1'500'000'000);
+  EXPECT_EQ(row.value()->velocity, Eigen::Vector3d(2.0, 0.1, 0.01));
+  EXPECT_EQ(row.value()->position, Eigen::Vector3d(39.9, 116.3, -1.4));
+}
+
 TEST(NavCsvReader, RejectsUnknownHeadersAndBadRows) {
   testing::ScratchDirectory dir;
   const auto unknown = dir.file("unknown.csv", "a,b,c\n");

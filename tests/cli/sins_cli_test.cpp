@@ -1,42 +1,17 @@
 // `monorail sins` as a user runs it: every bad input gives exit code 2 and one message naming
 // the file, the line and what was expected; good input gives a reproducible NAV file.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "../adapters/test_files.hpp"
 #include "monorail/adapters/imu_csv.hpp"
 #include "monorail/adapters/nav_csv.hpp"
+#include "tool_runner.hpp"
 
 namespace monorail {
 namespace {
-
-struct ToolRun {
-  int exit_code;
-  std::string output;  ///< stdout and stderr together
-};
-
-ToolRun runTool(const std::string& arguments) {
-  const std::string command = std::string(MONORAIL_TOOL) + " " + arguments + " 2>&1";
-  ToolRun run{-1, ""};
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) run.output += buffer.data();
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return run;
-}
-
-std::string readFile(const std::string& path) {
-  std::ostringstream contents;
-  contents << std::ifstream(path, std::ios::binary).rdbuf();
-  return contents.str();
-}
 
 const std::string kHeader = std::string(adapters::kImuCsvHeader) + "\n";
 /// Eight good still samples at 100 Hz: two 4-sample updates.

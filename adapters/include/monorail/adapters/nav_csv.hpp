@@ -17,6 +17,9 @@ namespace monorail::adapters {
 
 inline constexpr const char* kEarthNavCsvHeader = "t,qw,qx,qy,qz,v_e,v_n,v_u,lat_deg,lon_deg,h_m";
 inline constexpr const char* kInertialNavCsvHeader = "t,qw,qx,qy,qz,v_x,v_y,v_z,x_m,y_m,z_m";
+/// The simulator's truth: an earth navigation row with chainage and speed after the time.
+inline constexpr const char* kTruthCsvHeader =
+    "t,chainage_m,speed_mps,qw,qx,qy,qz,lat_deg,lon_deg,h_m,v_e,v_n,v_u";
 
 class NavCsvWriter {
  public:
@@ -33,7 +36,8 @@ class NavCsvWriter {
   std::unique_ptr<CsvFileWriter> file_;
 };
 
-/// Reads either kind of navigation file back; the header says which.
+/// Reads either kind of navigation file back, or the simulator's truth as an earth file; the
+/// header says which.
 class NavCsvReader {
  public:
   enum class Frame { kEarth, kInertial };
@@ -51,10 +55,12 @@ class NavCsvReader {
   core::Result<std::optional<Row>> next();
 
  private:
-  NavCsvReader(LineReader lines, Frame frame) : lines_(std::move(lines)), frame_(frame) {}
+  NavCsvReader(LineReader lines, Frame frame, bool truth)
+      : lines_(std::move(lines)), frame_(frame), truth_(truth) {}
   std::string where() const;
   LineReader lines_;
   Frame frame_;
+  bool truth_;  ///< two more columns, chainage and speed, after the time
 };
 
 }  // namespace monorail::adapters

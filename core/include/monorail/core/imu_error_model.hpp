@@ -19,6 +19,10 @@ struct ImuErrorModel {
   /// The paper's fibre-optic IMU (section 4): gyro bias 0.01 deg/h and random drift
   /// 0.005 deg/h, accelerometer bias and random drift 30 micro-g, on every axis.
   static ImuErrorModel paperFibreOptic();
+  /// A tactical MEMS IMU of the kind a cheaper retrofit would use: gyro bias 10 deg/h and white
+  /// noise 0.15 deg/s per sample at 100 Hz (ARW 0.9 deg/sqrt(h)), accelerometer bias 2 mg and
+  /// noise 2 mg per sample, scale factors of 500 ppm and axis misalignments of 1 mrad.
+  static ImuErrorModel tacticalMems();
 };
 
 /// Standard normal draws from a 64-bit Mersenne twister by the Box-Muller transform: unlike
