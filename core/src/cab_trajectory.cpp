@@ -29,6 +29,22 @@ JetMatrix3 eulerMatrix(const Jet& roll, const Jet& pitch, const Jet& yaw) {
   return c;
 }
 
+/// The classical coning attitude [cos a/2, sin a/2 cos Wt, sin a/2 sin Wt, 0] as a rotation
+/// matrix of Jets in time (identity without an overlay).
+JetMatrix3 coningMatrix(const ConingOverlay& coning, double t_s) {
+  const Jet wt(coning.rate_radps * t_s, coning.rate_radps, 0.0);
+  const double w = std::cos(0.5 * coning.half_angle_rad);
+  const double s = std::sin(0.5 * coning.half_angle_rad);
+  const Jet x = s * cos(wt);
+  const Jet y = s * sin(wt);
+  // Rotation matrix of the unit quaternion (w, x, y, 0).
+  JetMatrix3 c;
+  c << Jet(1.0) - 2.0 * y * y, 2.0 * x * y, 2.0 * w * y,  //
+      2.0 * x * y, Jet(1.0) - 2.0 * x * x, -2.0 * w * x,  //
+      -2.0 * w * y, 2.0 * w * x, Jet(1.0) - 2.0 * (x * x + y * y);
+  return c;
+}
+
 Eigen::Matrix3d values(const JetMatrix3& m) {
   Eigen::Matrix3d out;
   for (int i = 0; i < 3; ++i)
@@ -93,12 +109,14 @@ Jet CabVibration::coordinate(int index, double t_s) const {
 }
 
 CabTrajectory::CabTrajectory(const TrackGeometry& geometry, const SpeedProfile& profile,
-                             const CabVibration* vibration, double hang_m, double wheelbase_m)
+                             const CabVibration* vibration, double hang_m, double wheelbase_m,
+                             const ConingOverlay& coning)
     : geometry_(geometry),
       profile_(profile),
       vibration_(vibration),
       hang_m_(hang_m),
-      wheelbase_m_(wheelbase_m) {}
+      wheelbase_m_(wheelbase_m),
+      coning_(coning) {}
 
 CabKinematics CabTrajectory::at(double t_s) const {
   const TrackPose pose = geometry_.pose(profile_.chainage(t_s), wheelbase_m_);
@@ -109,8 +127,10 @@ CabKinematics CabTrajectory::at(double t_s) const {
   JetVector3 offset_t;
   offset_t << Jet(0.0), vibration(C::kCabSway), vibration(C::kCabHeave) - Jet(hang_m_);
   const JetVector3 p_a = pose.p_a + pose.c_at * offset_t;
-  const JetMatrix3 c_ab = pose.c_at * eulerMatrix(vibration(C::kCabRoll), vibration(C::kCabPitch),
-                                                  vibration(C::kCabYaw));
+  const JetMatrix3 c_ab =
+      pose.c_at *
+      eulerMatrix(vibration(C::kCabRoll), vibration(C::kCabPitch), vibration(C::kCabYaw)) *
+      coningMatrix(coning_, t_s);
   CabKinematics out;
   out.c_ab = values(c_ab);
   // C' = C [omega x]: the body rate is the axial vector of C^T C'.
@@ -178,6 +198,49 @@ ImuSample ImuSynthesizer::sample(std::int64_t t_start_ns, std::int64_t t_end_ns)
     piece_start = piece_end;
   }
   return out;
+}
+
+CompensationReference::CompensationReference(const CabTrajectory& trajectory,
+                                             const ImuSynthesizer& imu)
+    : trajectory_(trajectory),
+      imu_(imu),
+      ecef_from_anchor_(trajectory.geometry().ecefFromAnchor()) {}
+
+Eigen::Matrix3d CompensationReference::inertialFromBody(double t_s) const {
+  // The Earth turns about its axis, ECEF's z: C_ie(t) = Rz(omega_ie t).
+  const Eigen::Matrix3d c_ie =
+      Eigen::AngleAxisd(wgs84::kEarthRate_radps * t_s, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return c_ie * ecef_from_anchor_ * trajectory_.at(t_s).c_ab;
+}
+
+Eigen::Vector3d CompensationReference::rotationVector(std::int64_t t_start_ns,
+                                                      std::int64_t t_end_ns) const {
+  const Eigen::Matrix3d c_start = inertialFromBody(secondsFromNanoseconds(t_start_ns));
+  const Eigen::Matrix3d c_end = inertialFromBody(secondsFromNanoseconds(t_end_ns));
+  return rotationVectorFromQuaternion(Eigen::Quaterniond(c_start.transpose() * c_end));
+}
+
+Eigen::Vector3d CompensationReference::velocityIncrement(std::int64_t t_start_ns,
+                                                         std::int64_t t_end_ns) const {
+  // int C_b(k-1)b(t) f_b(t) dt by the synthesizer's quadrature, on the same 1 ms pieces.
+  const Eigen::Matrix3d c_start_transposed =
+      inertialFromBody(secondsFromNanoseconds(t_start_ns)).transpose();
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  constexpr std::int64_t kKnot_ns = 1'000'000;
+  for (std::int64_t piece = t_start_ns; piece < t_end_ns;) {
+    const std::int64_t piece_end = std::min((piece / kKnot_ns + 1) * kKnot_ns, t_end_ns);
+    const double a = secondsFromNanoseconds(piece);
+    const double half = 0.5 * secondsFromNanoseconds(piece_end - piece);
+    for (std::size_t i = 0; i < kNodes.size(); ++i) {
+      const double t = a + half * (1.0 + kNodes[i]);
+      Eigen::Vector3d omega_ib_b;
+      Eigen::Vector3d f_b;
+      imu_.measure(t, omega_ib_b, f_b);
+      total += kWeights[i] * half * (c_start_transposed * inertialFromBody(t)) * f_b;
+    }
+    piece = piece_end;
+  }
+  return total;
 }
 
 }  // namespace monorail::core

@@ -253,6 +253,10 @@ Geodetic TrackGeometry::geodetic(const Eigen::Vector3d& p_a) const {
   return out;
 }
 
+Eigen::Matrix3d TrackGeometry::ecefFromAnchor() const {
+  return ecefFromEnu(config_.anchor);
+}
+
 Eigen::Matrix3d TrackGeometry::localFromAnchor(const Geodetic& position) const {
   return ecefFromEnu(position).transpose() * ecefFromEnu(config_.anchor);
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -152,6 +153,43 @@ TEST(ImuSynthesizer, PerfectSensorsReproduceTheVibratingTruthAtHighRate) {
   const ConsistencyResult result = navigatePerfectImu(true, 5000, 4);
   EXPECT_LT(result.max_position_error_m, 1e-3);
   EXPECT_LT(result.max_attitude_error_rad, 1e-6);
+}
+
+}  // namespace
+}  // namespace monorail::core
+
+namespace monorail::core {
+namespace {
+
+TEST(CompensationReference, ConingResidualOfTheTwoSampleAlgorithmMatchesTheClosedForm) {
+  // GIVEN a standing cab coning at 2 Hz with a 0.01 rad half-angle, a perfect IMU at 100 Hz
+  const TrackGeometry geometry{TrackGeometryConfig{}};
+  SpeedProfileConfig still;
+  still.start_dwell_s = 100.0;
+  const SpeedProfile profile(still);
+  const double w = 2.0 * std::numbers::pi * 2.0;
+  const CabTrajectory trajectory(geometry, profile, nullptr, 1.5, 1.2, ConingOverlay{0.01, w});
+  const ImuSynthesizer imu(trajectory);
+  const CompensationReference reference(trajectory, imu);
+  // WHEN the two-sample algorithm compensates whole cone periods of updates (T = 20 ms)
+  constexpr std::int64_t kSample_ns = 10'000'000;
+  double mean_z_error = 0.0;
+  constexpr int kUpdates = 100;  // 2 s, four cone periods
+  for (int k = 0; k < kUpdates; ++k) {
+    const std::array<Eigen::Vector3d, 2> dtheta{
+        imu.sample(2 * k * kSample_ns, (2 * k + 1) * kSample_ns).dtheta_b,
+        imu.sample((2 * k + 1) * kSample_ns, (2 * k + 2) * kSample_ns).dtheta_b};
+    const std::array<Eigen::Vector3d, 2> dv{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    const auto out = compensate<double>(dtheta, dv);
+    const Eigen::Vector3d exact =
+        reference.rotationVector(2 * k * kSample_ns, (2 * k + 2) * kSample_ns);
+    mean_z_error += (exact - out.rotationVector()).z() / kUpdates;
+  }
+  // THEN the residual about the cone axis is a^2 W (WT)^4 / 960 per second (2 %: the next
+  // term, and the Earth rate's cross terms at 1e-5 of W)
+  const double wt = w * 0.02;
+  const double predicted_per_update = 0.01 * 0.01 * w * std::pow(wt, 4) / 960.0 * 0.02;
+  EXPECT_NEAR(mean_z_error / predicted_per_update, 1.0, 0.02);
 }
 
 }  // namespace

@@ -42,12 +42,20 @@ struct CabKinematics {
   Eigen::Vector3d a_a;         ///< m/s^2, relative to a
 };
 
+/// A classical coning motion laid over the cab's attitude, as the paper's section 4 case does
+/// ("the angular frequency of cone motion is pi/10").
+struct ConingOverlay {
+  double half_angle_rad = 0.0;
+  double rate_radps = 0.0;
+};
+
 class CabTrajectory {
  public:
   /// `vibration` may be null for a run on a perfect track; the cab's centre of mass hangs
   /// `hang_m` below the rail's centre line, from a driving unit of `wheelbase_m`.
   CabTrajectory(const TrackGeometry& geometry, const SpeedProfile& profile,
-                const CabVibration* vibration, double hang_m, double wheelbase_m);
+                const CabVibration* vibration, double hang_m, double wheelbase_m,
+                const ConingOverlay& coning = {});
 
   CabKinematics at(double t_s) const;
   /// The navigation truth: geodetic position, ENU velocity and q_nb.
@@ -62,6 +70,7 @@ class CabTrajectory {
   const CabVibration* vibration_;
   double hang_m_;
   double wheelbase_m_;
+  ConingOverlay coning_;
 };
 
 /// A perfect IMU at the cab's centre of mass: increments of body rate (Earth rate included)
@@ -77,6 +86,23 @@ class ImuSynthesizer {
  private:
   const CabTrajectory& trajectory_;
   Eigen::Vector3d omega_ie_a_;
+};
+
+/// The exact per-update quantities that coning and sculling compensation approximate, from
+/// the truth: the rotation vector of b(k) relative to b(k-1) in inertial space, and the
+/// specific-force velocity increment resolved in b(k-1).
+class CompensationReference {
+ public:
+  CompensationReference(const CabTrajectory& trajectory, const ImuSynthesizer& imu);
+  Eigen::Vector3d rotationVector(std::int64_t t_start_ns, std::int64_t t_end_ns) const;
+  Eigen::Vector3d velocityIncrement(std::int64_t t_start_ns, std::int64_t t_end_ns) const;
+
+ private:
+  /// Body to inertial (the ECEF axes at t = 0) at t.
+  Eigen::Matrix3d inertialFromBody(double t_s) const;
+  const CabTrajectory& trajectory_;
+  const ImuSynthesizer& imu_;
+  Eigen::Matrix3d ecef_from_anchor_;
 };
 
 }  // namespace monorail::core

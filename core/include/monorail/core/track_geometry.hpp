@@ -53,6 +53,8 @@ class TrackGeometry {
   /// Rotation from the anchor's ENU frame to the local ENU frame at `position`.
   Eigen::Matrix3d localFromAnchor(const Geodetic& position) const;
   const Geodetic& anchor() const { return config_.anchor; }
+  /// Rotation from the anchor's ENU frame to ECEF.
+  Eigen::Matrix3d ecefFromAnchor() const;
 
  private:
   struct Local {
