@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "monorail/core/rotation.hpp"
 
@@ -30,13 +31,20 @@ JetMatrix3 eulerMatrix(const Jet& roll, const Jet& pitch, const Jet& yaw) {
 }
 
 /// The classical coning attitude [cos a/2, sin a/2 cos Wt, sin a/2 sin Wt, 0] as a rotation
-/// matrix of Jets in time (identity without an overlay).
+/// matrix of Jets in time, its angle opened smoothly (identity without an overlay).
 JetMatrix3 coningMatrix(const ConingOverlay& coning, double t_s) {
+  const double into = t_s - coning.start_s;
+  Jet envelope(into >= coning.ramp_s ? 1.0 : 0.0);
+  if (into > 0.0 && into < coning.ramp_s) {
+    const double k = std::numbers::pi / coning.ramp_s;
+    envelope = Jet(0.5 * (1.0 - std::cos(k * into)), 0.5 * k * std::sin(k * into),
+                   0.5 * k * k * std::cos(k * into));
+  }
+  const Jet half_angle = 0.5 * coning.half_angle_rad * envelope;
   const Jet wt(coning.rate_radps * t_s, coning.rate_radps, 0.0);
-  const double w = std::cos(0.5 * coning.half_angle_rad);
-  const double s = std::sin(0.5 * coning.half_angle_rad);
-  const Jet x = s * cos(wt);
-  const Jet y = s * sin(wt);
+  const Jet w = cos(half_angle);
+  const Jet x = sin(half_angle) * cos(wt);
+  const Jet y = sin(half_angle) * sin(wt);
   // Rotation matrix of the unit quaternion (w, x, y, 0).
   JetMatrix3 c;
   c << Jet(1.0) - 2.0 * y * y, 2.0 * x * y, 2.0 * w * y,  //

@@ -3,6 +3,7 @@ find_package(CLI11 2.1 CONFIG REQUIRED)
 # The offline tool. CLI11 is confined to main.cpp: it is a heavy header.
 add_executable(monorail
   main.cpp
+  paper_command.cpp
   compare_command.cpp
   simulate_command.cpp
   sins_command.cpp

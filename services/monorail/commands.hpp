@@ -47,6 +47,14 @@ struct SimulateOptions {
 };
 int runSimulate(const SimulateOptions& options);
 
+struct PaperOptions {
+  std::string out_dir;
+  double uniform_s = 150.0;
+  double align_s = 300.0;
+  std::uint64_t seed = 1;
+};
+int runPaper(const PaperOptions& options);
+
 struct CompareOptions {
   std::string nav_path;
   std::string truth_path;

@@ -1,4 +1,4 @@
-// monorail: the offline tool. Subcommands: sins, synth, simulate, compare.
+// monorail: the offline tool. Subcommands: sins, synth, simulate, paper, compare.
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
@@ -58,6 +58,17 @@ void addSimulate(CLI::App& app, monorail::tool::SimulateOptions& options) {
   simulate->add_option("--out-dir", options.out_dir, "folder for the output files")->required();
 }
 
+void addPaper(CLI::App& app, monorail::tool::PaperOptions& options) {
+  CLI::App* paper = app.add_subcommand("paper", "The reference paper's section 4 case, reproduced");
+  paper->add_option("--out-dir", options.out_dir, "folder for tables, figures and report")
+      ->required();
+  paper->add_option("--uniform-seconds", options.uniform_s, "length of the 2 m/s run, s")
+      ->check(CLI::Range(10.0, 3600.0));
+  paper->add_option("--align-seconds", options.align_s, "standing alignment before it, s")
+      ->check(CLI::Range(10.0, 3600.0));
+  paper->add_option("--seed", options.seed, "random seed");
+}
+
 void addCompare(CLI::App& app, monorail::tool::CompareOptions& options) {
   CLI::App* compare = app.add_subcommand("compare", "Errors of a navigation file against truth");
   compare->add_option("--nav", options.nav_path, "navigation (NAV CSV)")->required();
@@ -72,10 +83,12 @@ int main(int argc, char** argv) {
   monorail::tool::SinsOptions sins;
   monorail::tool::SynthOptions synth;
   monorail::tool::SimulateOptions simulate;
+  monorail::tool::PaperOptions paper;
   monorail::tool::CompareOptions compare;
   addSins(app, sins);
   addSynth(app, synth);
   addSimulate(app, simulate);
+  addPaper(app, paper);
   addCompare(app, compare);
   try {
     app.parse(argc, argv);
@@ -86,5 +99,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("sins")) return monorail::tool::runSins(sins);
   if (app.got_subcommand("synth")) return monorail::tool::runSynth(synth);
   if (app.got_subcommand("simulate")) return monorail::tool::runSimulate(simulate);
+  if (app.got_subcommand("paper")) return monorail::tool::runPaper(paper);
   return monorail::tool::runCompare(compare);
 }

@@ -47,6 +47,8 @@ struct CabKinematics {
 struct ConingOverlay {
   double half_angle_rad = 0.0;
   double rate_radps = 0.0;
+  double start_s = 0.0;  ///< the cone opens from here ...
+  double ramp_s = 0.0;   ///< ... to its full angle over this long, as a raised cosine
 };
 
 class CabTrajectory {

@@ -1,0 +1,149 @@
+#include "monorail/core/paper_case.hpp"
+
+#include <cmath>
+
+#include "monorail/core/alignment.hpp"
+
+namespace monorail::core {
+
+namespace {
+
+AxisStatistics statistics(const std::vector<Eigen::Vector3d>& values) {
+  AxisStatistics out;
+  for (int axis = 0; axis < 3; ++axis) {
+    double sum = 0.0;
+    double sum_squares = 0.0;
+    double largest = 0.0;
+    for (const Eigen::Vector3d& v : values) {
+      sum += v(axis);
+      sum_squares += v(axis) * v(axis);
+      if (std::abs(v(axis)) > std::abs(largest)) largest = v(axis);
+    }
+    const double n = static_cast<double>(values.size());
+    out.mean[axis] = sum / n;
+    out.standard_deviation[axis] =
+        std::sqrt(std::max(0.0, sum_squares / n - out.mean[axis] * out.mean[axis]));
+    out.max[axis] = largest;
+  }
+  return out;
+}
+
+double horizontalError_m(const Geodetic& a, const Geodetic& b) {
+  const double north = (a.lat_rad - b.lat_rad) * (meridianRadius_m(b.lat_rad) + b.h_m);
+  const double east =
+      (a.lon_rad - b.lon_rad) * (primeVerticalRadius_m(b.lat_rad) + b.h_m) * std::cos(b.lat_rad);
+  return std::hypot(north, east);
+}
+
+}  // namespace
+
+SimulationScenario paperScenario(const PaperCaseConfig& config) {
+  SimulationScenario scenario;
+  scenario.track.segments = {TrackSegment{2.0 * config.uniform_s + 100.0, 0.0, 0.0, 0.0, 0.0}};
+  scenario.motion.start_dwell_s = config.align_s;
+  scenario.motion.cruise_distance_m = 2.0 * config.uniform_s + 20.0;
+  scenario.imu_rate_hz = config.rate_hz;
+  return scenario;
+}
+
+Result<PaperCase> runPaperCase(const PaperCaseConfig& config) {
+  const SimulationScenario scenario = paperScenario(config);
+  if (auto valid = validate(scenario); !valid) return valid.error();
+  const TrackGeometry geometry(scenario.track);
+  const SpeedProfile profile(scenario.motion);
+  const double accelerate_s =
+      2.0 * scenario.motion.cruise_speed_mps / scenario.motion.peak_acceleration_mps2;
+  const double uniform_start_s = config.align_s + accelerate_s;
+  const double end_s = uniform_start_s + config.uniform_s;
+  const TrackIrregularity vertical(scenario.vertical, geometry.length_m() + 10.0, config.seed);
+  const TrackIrregularity lateral(scenario.lateral, geometry.length_m() + 10.0, config.seed + 1);
+  const CabVibration vibration(scenario.crane, vertical, lateral, profile, end_s + 1.0);
+  const CabTrajectory trajectory(geometry, profile, &vibration, scenario.hang_m,
+                                 scenario.crane.wheelbase_m,
+                                 ConingOverlay{config.cone_half_angle_rad, config.cone_rate_radps,
+                                               config.align_s, accelerate_s});
+  const ImuSynthesizer synthesizer(trajectory);
+  const CompensationReference reference(trajectory, synthesizer);
+
+  // The increments once, perfect and with the fibre-optic IMU's errors, for every N.
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / config.rate_hz));
+  const auto samples = static_cast<std::size_t>(std::floor(end_s * config.rate_hz));
+  std::vector<ImuSample> perfect;
+  std::vector<ImuSample> measured;
+  ImuErrorInjector injector(ImuErrorModel::paperFibreOptic(), config.seed + 2);
+  for (std::size_t k = 1; k <= samples; ++k) {
+    const auto t = static_cast<std::int64_t>(k);
+    perfect.push_back(synthesizer.sample((t - 1) * period_ns, t * period_ns));
+    measured.push_back(injector.apply(perfect.back(), 1.0 / config.rate_hz));
+  }
+  const auto align_samples = static_cast<std::size_t>(std::floor(config.align_s * config.rate_hz));
+
+  PaperCase out;
+  for (double t = uniform_start_s; t < end_s; t += 0.01) {
+    out.vibration.push_back({t, vibration.coordinate(CraneState::kCabHeave, t).value,
+                             vibration.coordinate(CraneState::kCabPitch, t).value});
+  }
+  for (const int n : {2, 3, 4}) {
+    PaperCaseResult result;
+    result.subsamples = n;
+    // Compensation errors over the uniform window, from the perfect increments.
+    std::vector<Eigen::Vector3d> coning;
+    std::vector<Eigen::Vector3d> sculling;
+    const auto first =
+        static_cast<std::size_t>(std::ceil(uniform_start_s * config.rate_hz / n)) * n;
+    for (std::size_t k = first; k + n <= samples; k += static_cast<std::size_t>(n)) {
+      std::array<Eigen::Vector3d, kMaxSubsamples> dtheta;
+      std::array<Eigen::Vector3d, kMaxSubsamples> dv;
+      for (int i = 0; i < n; ++i) {
+        dtheta[i] = perfect[k + i].dtheta_b;
+        dv[i] = perfect[k + i].dv_b;
+      }
+      const auto increment =
+          compensate<double>(std::span(dtheta.data(), n), std::span(dv.data(), n));
+      const auto t0 = static_cast<std::int64_t>(k) * period_ns;
+      const auto t1 = static_cast<std::int64_t>(k + n) * period_ns;
+      coning.push_back(reference.rotationVector(t0, t1) - increment.rotationVector());
+      sculling.push_back(reference.velocityIncrement(t0, t1) - increment.velocityIncrement());
+      result.series.push_back({secondsFromNanoseconds(t1), coning.back(), sculling.back()});
+    }
+    result.coning_rad = statistics(coning);
+    result.sculling_mps = statistics(sculling);
+
+    // Navigation: align on the standing part, then run to the end of the uniform window.
+    const auto navigate = [&](const std::vector<ImuSample>& imu,
+                              bool align) -> Result<EarthNavState> {
+      EarthNavState start = trajectory.truth(0);
+      ImuCalibration biases;
+      std::size_t next = 0;
+      if (align) {
+        AlignmentConfig alignment;
+        alignment.position = start.position;
+        alignment.subsamples = n;
+        auto aligned = alignStationary(std::span(imu.data(), align_samples), alignment);
+        if (!aligned) return aligned.error();
+        start = aligned.value().state;
+        start.position = trajectory.truth(start.t_ns).position;
+        biases = aligned.value().estimated_biases;
+        next = aligned.value().samples_used;
+      }
+      Strapdown<EarthFrame> strapdown(n, start, biases);
+      for (std::size_t k = next; k < imu.size(); ++k) (void)strapdown.push(imu[k]);
+      return strapdown.state();
+    };
+    auto fog = navigate(measured, true);
+    if (!fog) return fog.error();
+    const EarthNavState truth_end = trajectory.truth(fog.value().t_ns);
+    result.final_horizontal_error_m = horizontalError_m(fog.value().position, truth_end.position);
+    result.final_vertical_error_m = std::abs(fog.value().position.h_m - truth_end.position.h_m);
+    result.final_attitude_error_rad = fog.value().q_nb.angularDistance(truth_end.q_nb);
+    auto ideal = navigate(perfect, false);
+    const EarthNavState ideal_truth = trajectory.truth(ideal.value().t_ns);
+    result.perfect_horizontal_error_m =
+        horizontalError_m(ideal.value().position, ideal_truth.position);
+    result.perfect_attitude_error_rad = ideal.value().q_nb.angularDistance(ideal_truth.q_nb);
+    out.results.push_back(std::move(result));
+  }
+  return out;
+}
+
+}  // namespace monorail::core
