@@ -4,6 +4,7 @@ add_library(monorail_core
   src/cab_trajectory.cpp
   src/classical_motion.cpp
   src/crane_dynamics.cpp
+  src/driver_model.cpp
   src/earth.cpp
   src/imu_calibration.cpp
   src/imu_error_model.cpp

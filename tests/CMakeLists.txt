@@ -6,6 +6,7 @@ add_executable(core_tests
   core/cab_trajectory_test.cpp
   core/coning_sculling_test.cpp
   core/crane_dynamics_test.cpp
+  core/driver_model_test.cpp
   core/earth_test.cpp
   core/imu_sample_checker_test.cpp
   core/rfid_model_test.cpp

@@ -93,6 +93,13 @@ void appendDouble(std::string& out, double value) {
   out.append(text, result.ptr);
 }
 
+void appendFields(std::string& out, std::initializer_list<double> values) {
+  for (const double value : values) {
+    out.push_back(',');
+    appendDouble(out, value);
+  }
+}
+
 void appendSecondsFromNanoseconds(std::string& out, long long t_ns) {
   if (t_ns < 0) {
     out.push_back('-');

@@ -9,13 +9,6 @@ namespace monorail::adapters {
 namespace {
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-void appendFields(std::string& row, std::initializer_list<double> values) {
-  for (const double value : values) {
-    row.push_back(',');
-    appendDouble(row, value);
-  }
-}
-
 void appendTimeAndAttitude(std::string& row, std::int64_t t_ns, const Eigen::Quaterniond& q) {
   appendSecondsFromNanoseconds(row, t_ns);
   appendFields(row, {q.w(), q.x(), q.y(), q.z()});

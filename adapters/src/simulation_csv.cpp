@@ -7,12 +7,6 @@ namespace monorail::adapters {
 namespace {
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-void appendFields(std::string& row, std::initializer_list<double> values) {
-  for (const double value : values) {
-    row.push_back(',');
-    appendDouble(row, value);
-  }
-}
 }  // namespace
 
 core::Result<std::unique_ptr<SimulationCsvSink>> SimulationCsvSink::create(

@@ -70,13 +70,13 @@ Eigen::Matrix3d rates(const JetMatrix3& m) {
 }  // namespace
 
 CabVibration::CabVibration(const CraneParameters& parameters, const TrackIrregularity& vertical,
-                           const TrackIrregularity& lateral, const SpeedProfile& profile,
-                           double duration_s) {
-  const CraneDynamics dynamics(parameters);
-  const auto input = [&](double t) {
-    const Jet s = profile.chainage(t);
-    return trackInput(parameters, vertical, lateral, s.value, s.first);
-  };
+                           const TrackIrregularity& lateral, const TrackMotion& motion,
+                           double duration_s)
+    : parameters_(parameters),
+      dynamics_(parameters),
+      vertical_(vertical),
+      lateral_(lateral),
+      motion_(motion) {
   CraneState state;
   // At rest on the track, in equilibrium: the unit where the wheels hold it, turned to the
   // chord of its guide wheels, and the cab hanging straight below it.
@@ -85,13 +85,20 @@ CabVibration::CabVibration(const CraneParameters& parameters, const TrackIrregul
   state.x(C::kUnitSway) = state.x(C::kCabSway) = 0.5 * (start.y3_front_m + start.y3_rear_m);
   state.x(C::kUnitYaw) = state.x(C::kCabYaw) =
       (start.y3_front_m - start.y3_rear_m) / (2.0 * parameters.guide_half_base_m);
-  const auto steps = static_cast<std::size_t>(std::ceil(duration_s / kStep_s)) + 1;
-  knots_.reserve(steps + 1);
   knots_.push_back(state);
-  for (std::size_t k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * kStep_s;
-    state = dynamics.step(state, input(t), input(t + 0.5 * kStep_s), input(t + kStep_s), kStep_s);
-    knots_.push_back(state);
+  extendTo(duration_s);
+}
+
+TrackInput CabVibration::input(double t_s) const {
+  const Jet s = motion_.chainage(t_s);
+  return trackInput(parameters_, vertical_, lateral_, s.value, s.first);
+}
+
+void CabVibration::extendTo(double t_s) {
+  while (static_cast<double>(knots_.size() - 1) * kStep_s < t_s) {
+    const double t = static_cast<double>(knots_.size() - 1) * kStep_s;
+    knots_.push_back(dynamics_.step(knots_.back(), input(t), input(t + 0.5 * kStep_s),
+                                    input(t + kStep_s), kStep_s));
   }
 }
 
@@ -116,18 +123,18 @@ Jet CabVibration::coordinate(int index, double t_s) const {
   return {value, first / h, second / (h * h)};
 }
 
-CabTrajectory::CabTrajectory(const TrackGeometry& geometry, const SpeedProfile& profile,
+CabTrajectory::CabTrajectory(const TrackGeometry& geometry, const TrackMotion& motion,
                              const CabVibration* vibration, double hang_m, double wheelbase_m,
                              const ConingOverlay& coning)
     : geometry_(geometry),
-      profile_(profile),
+      motion_(motion),
       vibration_(vibration),
       hang_m_(hang_m),
       wheelbase_m_(wheelbase_m),
       coning_(coning) {}
 
 CabKinematics CabTrajectory::at(double t_s) const {
-  const TrackPose pose = geometry_.pose(profile_.chainage(t_s), wheelbase_m_);
+  const TrackPose pose = geometry_.pose(motion_.chainage(t_s), wheelbase_m_);
   const auto vibration = [&](int index) {
     return vibration_ != nullptr ? vibration_->coordinate(index, t_s) : Jet(0.0);
   };

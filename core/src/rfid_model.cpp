@@ -3,17 +3,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "monorail/core/validation.hpp"
+
 namespace monorail::core {
 
 namespace {
-
-Result<Success> requireRange(const char* field, double value, double low, double high) {
-  if (!(value >= low && value <= high)) {
-    return Error{std::string(field) + ": expected a value in [" + std::to_string(low) + ", " +
-                 std::to_string(high) + "], got " + std::to_string(value)};
-  }
-  return Success{};
-}
 
 /// An EPC of the project's own header (E2 80 ..) with the tag's index in the last 8 digits.
 std::string epcOf(std::size_t index) {
@@ -25,9 +19,9 @@ std::string epcOf(std::size_t index) {
 }  // namespace
 
 Result<Success> validate(const TagLayoutConfig& c) {
-  for (const auto& check : {requireRange("first_tag_m", c.first_tag_m, 0.0, 1e6),
-                            requireRange("spacing_m", c.spacing_m, 1.0, 1e5),
-                            requireRange("survey_sigma_m", c.survey_sigma_m, 0.0, 10.0)}) {
+  for (const auto& check : {requireInRange("first_tag_m", c.first_tag_m, 0.0, 1e6),
+                            requireInRange("spacing_m", c.spacing_m, 1.0, 1e5),
+                            requireInRange("survey_sigma_m", c.survey_sigma_m, 0.0, 10.0)}) {
     if (!check) return check;
   }
   return Success{};
@@ -48,19 +42,19 @@ std::vector<Tag> layTags(const TagLayoutConfig& config, double track_length_m, s
 
 Result<Success> validate(const ReaderConfig& c) {
   for (const auto& check : {
-           requireRange("reader_id", c.reader_id, 0, 65535),
-           requireRange("antenna", c.antenna, 1, 64),
-           requireRange("antenna_offset_m", c.antenna_offset_m, -50.0, 50.0),
-           requireRange("read_zone_m", c.read_zone_m, 0.05, 20.0),
-           requireRange("antenna_height_m", c.antenna_height_m, 0.01, 10.0),
-           requireRange("read_rate_hz", c.read_rate_hz, 1.0, 1000.0),
-           requireRange("read_miss_probability", c.read_miss_probability, 0.0, 1.0),
-           requireRange("tag_miss_probability", c.tag_miss_probability, 0.0, 1.0),
-           requireRange("rssi_at_1m_dbm", c.rssi_at_1m_dbm, -120.0, 0.0),
-           requireRange("path_loss_exponent", c.path_loss_exponent, 1.0, 6.0),
-           requireRange("rssi_noise_dbm", c.rssi_noise_dbm, 0.0, 20.0),
-           requireRange("timestamp_resolution_ns", static_cast<double>(c.timestamp_resolution_ns),
-                        1.0, 1e9),
+           requireInRange("reader_id", c.reader_id, 0, 65535),
+           requireInRange("antenna", c.antenna, 1, 64),
+           requireInRange("antenna_offset_m", c.antenna_offset_m, -50.0, 50.0),
+           requireInRange("read_zone_m", c.read_zone_m, 0.05, 20.0),
+           requireInRange("antenna_height_m", c.antenna_height_m, 0.01, 10.0),
+           requireInRange("read_rate_hz", c.read_rate_hz, 1.0, 1000.0),
+           requireInRange("read_miss_probability", c.read_miss_probability, 0.0, 1.0),
+           requireInRange("tag_miss_probability", c.tag_miss_probability, 0.0, 1.0),
+           requireInRange("rssi_at_1m_dbm", c.rssi_at_1m_dbm, -120.0, 0.0),
+           requireInRange("path_loss_exponent", c.path_loss_exponent, 1.0, 6.0),
+           requireInRange("rssi_noise_dbm", c.rssi_noise_dbm, 0.0, 20.0),
+           requireInRange("timestamp_resolution_ns", static_cast<double>(c.timestamp_resolution_ns),
+                          1.0, 1e9),
        }) {
     if (!check) return check;
   }

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <string>
 
+#include "monorail/core/validation.hpp"
+
 namespace monorail::core {
 
 namespace {
@@ -34,10 +36,7 @@ Result<Success> validate(const SpeedProfileConfig& c) {
       {"end_dwell_s", c.end_dwell_s, 0.0, 1e5},
   };
   for (const auto& f : fields) {
-    if (!(f.value >= f.low && f.value <= f.high)) {
-      return Error{std::string(f.name) + ": expected a value in [" + std::to_string(f.low) + ", " +
-                   std::to_string(f.high) + "], got " + std::to_string(f.value)};
-    }
+    if (auto checked = requireInRange(f.name, f.value, f.low, f.high); !checked) return checked;
   }
   return Success{};
 }

@@ -5,19 +5,13 @@
 #include <string>
 
 #include "monorail/core/imu_error_model.hpp"
+#include "monorail/core/validation.hpp"
 
 namespace monorail::core {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-Result<Success> requireRange(const char* field, double value, double low, double high) {
-  if (!(value >= low && value <= high)) {
-    return Error{std::string(field) + ": expected a value in [" + std::to_string(low) + ", " +
-                 std::to_string(high) + "], got " + std::to_string(value)};
-  }
-  return Success{};
-}
 }  // namespace
 
 double roughnessCoefficient_m3(int level) {
@@ -44,14 +38,14 @@ Result<Success> validate(const TrackIrregularityConfig& c) {
                  std::to_string(c.roughness_level)};
   }
   for (const auto& check : {
-           requireRange("reference_frequency_per_m", c.reference_frequency_per_m, 1e-3, 10.0),
-           requireRange("cutoff_frequency_per_m", c.cutoff_frequency_per_m, 1e-4, 1.0),
-           requireRange("grid_step_m", c.grid_step_m, 1e-3, 0.5),
-           requireRange("beam_length_m", c.beam_length_m, 0.5, 50.0),
-           requireRange("joint_depth_m", c.joint_depth_m, 0.0, 0.05),
-           requireRange("joint_width_m", c.joint_width_m, 1e-3, 1.0),
-           requireRange("suspension_spacing_m", c.suspension_spacing_m, 0.5, 50.0),
-           requireRange("suspension_sag_m", c.suspension_sag_m, 0.0, 0.1),
+           requireInRange("reference_frequency_per_m", c.reference_frequency_per_m, 1e-3, 10.0),
+           requireInRange("cutoff_frequency_per_m", c.cutoff_frequency_per_m, 1e-4, 1.0),
+           requireInRange("grid_step_m", c.grid_step_m, 1e-3, 0.5),
+           requireInRange("beam_length_m", c.beam_length_m, 0.5, 50.0),
+           requireInRange("joint_depth_m", c.joint_depth_m, 0.0, 0.05),
+           requireInRange("joint_width_m", c.joint_width_m, 1e-3, 1.0),
+           requireInRange("suspension_spacing_m", c.suspension_spacing_m, 0.5, 50.0),
+           requireInRange("suspension_sag_m", c.suspension_sag_m, 0.0, 0.1),
        }) {
     if (!check) return check;
   }

@@ -3,6 +3,7 @@
 // blanks allowed.
 #include <cstddef>
 #include <cstdio>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <span>
@@ -36,6 +37,8 @@ bool isBlankOrComment(std::string_view line);
 
 /// Appends the shortest text that reads back as exactly `value`.
 void appendDouble(std::string& out, double value);
+/// Appends ",v" for each value, each the shortest text that reads back exactly.
+void appendFields(std::string& out, std::initializer_list<double> values);
 /// Appends a time in ns as exact decimal seconds ("12.345", "-0.01", "3").
 void appendSecondsFromNanoseconds(std::string& out, long long t_ns);
 

@@ -22,14 +22,23 @@ class CabVibration {
  public:
   static constexpr double kStep_s = 1e-3;  ///< 1 kHz, the knots of the interpolation
 
-  /// Integrates from t = 0 to `duration_s`, the crane starting at rest on the track.
+  /// Integrates from t = 0 to `duration_s`, the crane starting at rest on the track. The
+  /// motion must be known that far (a closed loop extends both as it goes).
   CabVibration(const CraneParameters& parameters, const TrackIrregularity& vertical,
-               const TrackIrregularity& lateral, const SpeedProfile& profile, double duration_s);
+               const TrackIrregularity& lateral, const TrackMotion& motion, double duration_s);
 
+  /// Integrates on to t_s (the motion must be known that far).
+  void extendTo(double t_s);
   /// One generalised coordinate (CraneState::k...) at t, with its derivatives.
   Jet coordinate(int index, double t_s) const;
 
  private:
+  TrackInput input(double t_s) const;
+  CraneParameters parameters_;
+  CraneDynamics dynamics_;
+  const TrackIrregularity& vertical_;
+  const TrackIrregularity& lateral_;
+  const TrackMotion& motion_;
   std::vector<CraneState> knots_;
 };
 
@@ -55,20 +64,20 @@ class CabTrajectory {
  public:
   /// `vibration` may be null for a run on a perfect track; the cab's centre of mass hangs
   /// `hang_m` below the rail's centre line, from a driving unit of `wheelbase_m`.
-  CabTrajectory(const TrackGeometry& geometry, const SpeedProfile& profile,
+  CabTrajectory(const TrackGeometry& geometry, const TrackMotion& motion,
                 const CabVibration* vibration, double hang_m, double wheelbase_m,
                 const ConingOverlay& coning = {});
 
   CabKinematics at(double t_s) const;
   /// The navigation truth: geodetic position, ENU velocity and q_nb.
   EarthNavState truth(std::int64_t t_ns) const;
-  double chainage_m(double t_s) const { return profile_.chainage(t_s).value; }
-  double speed_mps(double t_s) const { return profile_.chainage(t_s).first; }
+  double chainage_m(double t_s) const { return motion_.chainage(t_s).value; }
+  double speed_mps(double t_s) const { return motion_.chainage(t_s).first; }
   const TrackGeometry& geometry() const { return geometry_; }
 
  private:
   const TrackGeometry& geometry_;
-  const SpeedProfile& profile_;
+  const TrackMotion& motion_;
   const CabVibration* vibration_;
   double hang_m_;
   double wheelbase_m_;

@@ -4,6 +4,7 @@
 // a real drive ramps its torque, and the IMU's increments stay smooth.
 #include "monorail/core/jet.hpp"
 #include "monorail/core/result.hpp"
+#include "monorail/core/track_motion.hpp"
 
 namespace monorail::core {
 
@@ -19,11 +20,11 @@ struct SpeedProfileConfig {
 
 Result<Success> validate(const SpeedProfileConfig& config);
 
-class SpeedProfile {
+class SpeedProfile final : public TrackMotion {
  public:
   explicit SpeedProfile(const SpeedProfileConfig& config);  ///< config must be valid
   /// Chainage at time t with speed and acceleration as its derivatives.
-  Jet chainage(double t_s) const;
+  Jet chainage(double t_s) const override;
   double duration_s() const { return end_dwell_start_s_ + config_.end_dwell_s; }
   double end_chainage_m() const;
 

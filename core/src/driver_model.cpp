@@ -1,0 +1,82 @@
+#include "monorail/core/driver_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "monorail/core/validation.hpp"
+
+namespace monorail::core {
+
+Result<Success> validate(const DriverModelConfig& c) {
+  const struct {
+    const char* name;
+    double value, low, high;
+  } fields[] = {
+      {"reaction_delay_s", c.reaction_delay_s, 0.0, 10.0},
+      {"response_time_s", c.response_time_s, 0.05, 30.0},
+      {"max_acceleration_mps2", c.max_acceleration_mps2, 0.01, 3.0},
+      {"max_deceleration_mps2", c.max_deceleration_mps2, 0.01, 5.0},
+      {"max_jerk_mps3", c.max_jerk_mps3, 0.01, 20.0},
+      {"min_stop_deceleration_mps2", c.min_stop_deceleration_mps2, 0.001, 5.0},
+  };
+  for (const auto& f : fields) {
+    if (auto checked = requireInRange(f.name, f.value, f.low, f.high); !checked) return checked;
+  }
+  return Success{};
+}
+
+DriverModel::DriverModel(const DriverModelConfig& config, double start_chainage_m)
+    : config_(config), steps_{Step{start_chainage_m, 0.0, 0.0, 0.0}} {}
+
+void DriverModel::command(double t_s, double speed_mps) {
+  pending_.push_back({t_s + config_.reaction_delay_s, std::max(0.0, speed_mps)});
+}
+
+void DriverModel::advanceTo(double t_s) {
+  while (drivenUntil_s() < t_s) {
+    const double now = drivenUntil_s();
+    while (!pending_.empty() && pending_.front().effective_s <= now + 1e-12) {
+      commanded_mps_ = pending_.front().speed_mps;
+      pending_.pop_front();
+    }
+    Step& step = steps_.back();
+    // The acceleration the driver wants, within the drive's limits, and the jerk that moves
+    // the present acceleration towards it within the jerk limit.
+    double wanted = (commanded_mps_ - step.v_mps) / config_.response_time_s;
+    if (commanded_mps_ <= 0.0 && step.v_mps > 0.0) {
+      wanted = std::min(wanted, -config_.min_stop_deceleration_mps2);
+    }
+    wanted = std::clamp(wanted, -config_.max_deceleration_mps2, config_.max_acceleration_mps2);
+    const double jerk_limit = config_.max_jerk_mps3;
+    step.jerk_mps3 = std::clamp((wanted - step.a_mps2) / kStep_s, -jerk_limit, jerk_limit);
+    const double h = kStep_s;
+    Step next{step.s_m + step.v_mps * h + step.a_mps2 * h * h / 2 + step.jerk_mps3 * h * h * h / 6,
+              step.v_mps + step.a_mps2 * h + step.jerk_mps3 * h * h / 2,
+              step.a_mps2 + step.jerk_mps3 * h, 0.0};
+    if (next.v_mps <= 0.0 && commanded_mps_ <= 0.0) {
+      // Standing: the brakes hold the crane; the last step ends exactly at rest (a jump in
+      // acceleration on a knot, where the IMU's quadrature splits).
+      next.v_mps = 0.0;
+      next.a_mps2 = 0.0;
+      next.s_m = std::max(step.s_m, next.s_m);
+    }
+    steps_.push_back(next);
+  }
+}
+
+Jet DriverModel::chainage(double t_s) const {
+  const double position = std::clamp(t_s / kStep_s, 0.0, static_cast<double>(steps_.size() - 1));
+  const auto k = std::min(static_cast<std::size_t>(position), steps_.size() - 1);
+  const Step& step = steps_[k];
+  const double tau = (position - static_cast<double>(k)) * kStep_s;
+  if (k + 1 == steps_.size()) {
+    return {step.s_m, step.v_mps, step.a_mps2};
+  }
+  return {step.s_m + step.v_mps * tau + step.a_mps2 * tau * tau / 2 +
+              step.jerk_mps3 * tau * tau * tau / 6,
+          step.v_mps + step.a_mps2 * tau + step.jerk_mps3 * tau * tau / 2,
+          step.a_mps2 + step.jerk_mps3 * tau};
+}
+
+}  // namespace monorail::core
