@@ -35,6 +35,38 @@ double horizontalError_m(const Geodetic& a, const Geodetic& b) {
   return std::hypot(north, east);
 }
 
+struct CompensationErrors {
+  std::vector<Eigen::Vector3d> coning;
+  std::vector<Eigen::Vector3d> sculling;
+  std::vector<double> t_s;
+};
+
+/// The errors of every N-sample update from `from_s` to `to_s`, perfect increments of
+/// `period_ns` against the exact references.
+CompensationErrors compensationErrors(const ImuSynthesizer& synthesizer,
+                                      const CompensationReference& reference,
+                                      std::int64_t period_ns, int n, double from_s, double to_s) {
+  CompensationErrors out;
+  const auto period_s = secondsFromNanoseconds(period_ns);
+  auto k = static_cast<std::int64_t>(std::ceil(from_s / period_s / n)) * n;
+  for (; static_cast<double>(k + n) * period_s <= to_s; k += n) {
+    std::array<Eigen::Vector3d, kMaxSubsamples> dtheta;
+    std::array<Eigen::Vector3d, kMaxSubsamples> dv;
+    for (int i = 0; i < n; ++i) {
+      const ImuSample sample = synthesizer.sample((k + i) * period_ns, (k + i + 1) * period_ns);
+      dtheta[i] = sample.dtheta_b;
+      dv[i] = sample.dv_b;
+    }
+    const auto increment = compensate<double>(std::span(dtheta.data(), n), std::span(dv.data(), n));
+    const std::int64_t t0 = k * period_ns;
+    const std::int64_t t1 = (k + n) * period_ns;
+    out.coning.push_back(reference.rotationVector(t0, t1) - increment.rotationVector());
+    out.sculling.push_back(reference.velocityIncrement(t0, t1) - increment.velocityIncrement());
+    out.t_s.push_back(secondsFromNanoseconds(t1));
+  }
+  return out;
+}
+
 }  // namespace
 
 SimulationScenario paperScenario(const PaperCaseConfig& config) {
@@ -87,24 +119,12 @@ Result<PaperCase> runPaperCase(const PaperCaseConfig& config) {
     PaperCaseResult result;
     result.subsamples = n;
     // Compensation errors over the uniform window, from the perfect increments.
-    std::vector<Eigen::Vector3d> coning;
-    std::vector<Eigen::Vector3d> sculling;
-    const auto first =
-        static_cast<std::size_t>(std::ceil(uniform_start_s * config.rate_hz / n)) * n;
-    for (std::size_t k = first; k + n <= samples; k += static_cast<std::size_t>(n)) {
-      std::array<Eigen::Vector3d, kMaxSubsamples> dtheta;
-      std::array<Eigen::Vector3d, kMaxSubsamples> dv;
-      for (int i = 0; i < n; ++i) {
-        dtheta[i] = perfect[k + i].dtheta_b;
-        dv[i] = perfect[k + i].dv_b;
-      }
-      const auto increment =
-          compensate<double>(std::span(dtheta.data(), n), std::span(dv.data(), n));
-      const auto t0 = static_cast<std::int64_t>(k) * period_ns;
-      const auto t1 = static_cast<std::int64_t>(k + n) * period_ns;
-      coning.push_back(reference.rotationVector(t0, t1) - increment.rotationVector());
-      sculling.push_back(reference.velocityIncrement(t0, t1) - increment.velocityIncrement());
-      result.series.push_back({secondsFromNanoseconds(t1), coning.back(), sculling.back()});
+    const CompensationErrors errors =
+        compensationErrors(synthesizer, reference, period_ns, n, uniform_start_s, end_s);
+    const std::vector<Eigen::Vector3d>& coning = errors.coning;
+    const std::vector<Eigen::Vector3d>& sculling = errors.sculling;
+    for (std::size_t i = 0; i < coning.size(); ++i) {
+      result.series.push_back({errors.t_s[i], coning[i], sculling[i]});
     }
     result.coning_rad = statistics(coning);
     result.sculling_mps = statistics(sculling);
@@ -142,6 +162,15 @@ Result<PaperCase> runPaperCase(const PaperCaseConfig& config) {
         horizontalError_m(ideal.value().position, ideal_truth.position);
     result.perfect_attitude_error_rad = ideal.value().q_nb.angularDistance(ideal_truth.q_nb);
     out.results.push_back(std::move(result));
+  }
+  // The other reading: one update interval of four samples, N sub-samples in it.
+  const double interval_s = 4.0 / config.rate_hz;
+  for (const int n : {2, 3, 4}) {
+    const auto interval_period_ns = static_cast<std::int64_t>(std::llround(interval_s / n * 1e9));
+    const CompensationErrors errors =
+        compensationErrors(synthesizer, reference, interval_period_ns, n, uniform_start_s, end_s);
+    out.fixed_interval.push_back(
+        {n, n / interval_s, statistics(errors.coning), statistics(errors.sculling)});
   }
   return out;
 }

@@ -39,15 +39,14 @@ Result<core::Success> writeFile(const std::string& path, const std::string& cont
 }
 
 /// One table in the paper's shape: a block of three rows (mean, std, max) per algorithm.
-std::string markdownTable(const core::PaperCase& paper, bool coning, double scale,
-                          const char* unit) {
+template <typename Results>
+std::string markdownTable(const Results& results, bool coning, double scale, const char* unit) {
   std::ostringstream out;
   out << "| algorithm | statistic | X (" << unit << ") | Y (" << unit << ") | Z (" << unit
       << ") |\n"
       << "| --- | --- | ---: | ---: | ---: |\n";
-  for (std::size_t i = 0; i < paper.results.size(); ++i) {
-    const core::AxisStatistics& s =
-        coning ? paper.results[i].coning_rad : paper.results[i].sculling_mps;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const core::AxisStatistics& s = coning ? results[i].coning_rad : results[i].sculling_mps;
     const std::array<std::pair<const char*, const std::array<double, 3>*>, 3> rows{
         {{"mean", &s.mean}, {"std", &s.standard_deviation}, {"max", &s.max}}};
     for (const auto& [name, values] : rows) {
@@ -90,6 +89,17 @@ std::string report(const core::PaperCase& paper, const core::PaperCaseConfig& co
   const auto& fs = paper.results[2];
   const auto coning_gain = improvement(ds.coning_rad, fs.coning_rad);
   const auto sculling_gain = improvement(ds.sculling_mps, fs.sculling_mps);
+  const auto interval_coning_gain =
+      improvement(paper.fixed_interval[0].coning_rad, paper.fixed_interval[2].coning_rad);
+  const auto interval_sculling_gain =
+      improvement(paper.fixed_interval[0].sculling_mps, paper.fixed_interval[2].sculling_mps);
+  const auto gains = [](const std::array<double, 3>& g) {
+    return format("%.0f", g[0]) + " %, " + format("%.0f", g[1]) + " %, " + format("%.0f", g[2]) +
+           " %";
+  };
+  const auto holds = [](const std::array<double, 3>& g, double needed) {
+    return std::min({g[0], g[1], g[2]}) >= needed ? "yes" : "no";
+  };
   const double a = config.cone_half_angle_rad;
   const double w = config.cone_rate_radps;
   out << "# The paper's section 4 case, reproduced\n\n"
@@ -111,9 +121,18 @@ std::string report(const core::PaperCase& paper, const core::PaperCaseConfig& co
       << "- **Navigation error**: the strapdown on the fibre-optic IMU's increments, aligned while "
       << "standing, at the end of the uniform window, against the truth.\n\n"
       << "## Coning error (Table 4's shape), 1e-9 rad\n\n"
-      << markdownTable(paper, true, 1e9, "1e-9 rad") << "\n"
+      << markdownTable(paper.results, true, 1e9, "1e-9 rad") << "\n"
       << "## Sculling error (Table 5's shape), 1e-9 m/s\n\n"
-      << markdownTable(paper, false, 1e9, "1e-9 m/s") << "\n"
+      << markdownTable(paper.results, false, 1e9, "1e-9 m/s") << "\n"
+      << "## The other reading: a fixed update interval of "
+      << format("%.0f", 4000.0 / config.rate_hz) << " ms, sampled at N / T ("
+      << format("%.0f", paper.fixed_interval[0].rate_hz) << ", "
+      << format("%.0f", paper.fixed_interval[1].rate_hz) << " and "
+      << format("%.0f", paper.fixed_interval[2].rate_hz) << " Hz)\n\n"
+      << "Coning error, 1e-9 rad:\n\n"
+      << markdownTable(paper.fixed_interval, true, 1e9, "1e-9 rad") << "\n"
+      << "Sculling error, 1e-9 m/s:\n\n"
+      << markdownTable(paper.fixed_interval, false, 1e9, "1e-9 m/s") << "\n"
       << "## Navigation at the end of the uniform window\n\n"
       << "| algorithm | horizontal (m) | vertical (m) | attitude (deg) | perfect IMU: horizontal "
          "(m) | perfect IMU: attitude (deg) |\n"
@@ -139,16 +158,15 @@ std::string report(const core::PaperCase& paper, const core::PaperCaseConfig& co
       << (worst_position <= 0.16 ? "yes" : "no") << " |\n"
       << "| attitude error within 2 deg | at most " << format("%.4f", worst_attitude) << " deg | "
       << (worst_attitude <= 2.0 ? "yes" : "no") << " |\n"
-      << "| four-sample cuts the coning error by at least 50 % (per axis, against two-sample) | "
-      << format("%.0f", coning_gain[0]) << " %, " << format("%.0f", coning_gain[1]) << " %, "
-      << format("%.0f", coning_gain[2]) << " % of the standard deviation | "
-      << (std::min({coning_gain[0], coning_gain[1], coning_gain[2]}) >= 50.0 ? "yes" : "no")
-      << " |\n"
-      << "| four-sample cuts the sculling error by at least 31 % | "
-      << format("%.0f", sculling_gain[0]) << " %, " << format("%.0f", sculling_gain[1]) << " %, "
-      << format("%.0f", sculling_gain[2]) << " % | "
-      << (std::min({sculling_gain[0], sculling_gain[1], sculling_gain[2]}) >= 31.0 ? "yes" : "no")
-      << " |\n\n## Why, from the closed forms\n\n"
+      << "| four-sample cuts the coning error by at least 50 % (per axis, against two-sample), "
+      << "fixed sample rate | " << gains(coning_gain) << " of the standard deviation | "
+      << holds(coning_gain, 50.0) << " |\n"
+      << "| the same, fixed update interval | " << gains(interval_coning_gain) << " | "
+      << holds(interval_coning_gain, 50.0) << " |\n"
+      << "| four-sample cuts the sculling error by at least 31 %, fixed sample rate | "
+      << gains(sculling_gain) << " | " << holds(sculling_gain, 31.0) << " |\n"
+      << "| the same, fixed update interval | " << gains(interval_sculling_gain) << " | "
+      << holds(interval_sculling_gain, 31.0) << " |\n\n## Why, from the closed forms\n\n"
       << "At W = pi/10 rad/s and 100 Hz the classical residuals (strapdown tests) are tiny: the "
       << "coning drift a^2 W (WT)^(2N) / C_N is, for this cone,\n\n";
   for (int n = 2; n <= 4; ++n) {
@@ -175,8 +193,14 @@ std::string report(const core::PaperCase& paper, const core::PaperCaseConfig& co
       << " ms here), and against vibration where WT is not small the longer update costs more than "
       << "the higher order gains: the four-sample algorithm's coning error (Z, standard deviation) "
       << "is " << format("%.3g", fs_over_ds_coning) << " times the two-sample one's, its sculling "
-      << "error (X) " << format("%.3g", fs_over_ds_sculling) << " times. The series behind the "
-      << "coefficients assumes WT small; the paper's improvement claims rest on that. The remedy "
+      << "error (X) " << format("%.3g", fs_over_ds_sculling) << " times. Read the other way, a "
+      << "fixed update interval sampled N times, the four-sample algorithm is still "
+      << format("%.3g", paper.fixed_interval[2].coning_rad.standard_deviation[2] /
+                            paper.fixed_interval[0].coning_rad.standard_deviation[2])
+      << " times worse in coning (Z): the vibration reaches the driving unit's wheel modes near "
+      << "16 Hz, where WT is about 4, and the coefficients, optimal for a cone with WT small, "
+      << "weigh uncorrelated sub-samples ever more heavily. The paper's improvement claims rest "
+      << "on WT being small. The remedy "
       << "is a faster sample rate (the strapdown tests measure 5.6 mm over 151 s at 1 kHz and "
       << "0.22 mm at 5 kHz on this vibration, against 0.60 m at 100 Hz).\n\n"
       << (compensation_dominates

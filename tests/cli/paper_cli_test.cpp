@@ -27,7 +27,9 @@ TEST(PaperCli, WritesTablesFiguresAndAReportOfTheClaims) {
   const std::string report = readFile(out + "/report.md");
   for (const char* part : {"## What is compared with what", "Table 4's shape", "Table 5's shape",
                            "| position error within 0.16 m |", "| attitude error within 2 deg |",
-                           "four-sample cuts the coning error", "N = 4:"}) {
+                           "four-sample cuts the coning error",
+                           "N = 4:", "## The other reading: a fixed update interval",
+                           "| the same, fixed update interval |"}) {
     EXPECT_NE(report.find(part), std::string::npos) << part;
   }
   // Figures: real PNG files from gnuplot.

@@ -61,9 +61,19 @@ struct PaperVibrationSample {
   double pitch_rad;
 };
 
+/// Compensation errors only, for the other reading of "N sub-samples at 100 Hz": a fixed
+/// update interval (40 ms), the sample rate N / T (50, 75 and 100 Hz).
+struct PaperIntervalResult {
+  int subsamples = 0;
+  double rate_hz = 0.0;
+  AxisStatistics coning_rad;
+  AxisStatistics sculling_mps;
+};
+
 struct PaperCase {
-  std::vector<PaperCaseResult> results;         ///< N = 2, 3, 4
-  std::vector<PaperVibrationSample> vibration;  ///< the cab over the uniform window, 100 Hz
+  std::vector<PaperCaseResult> results;             ///< N = 2, 3, 4 at the configured rate
+  std::vector<PaperIntervalResult> fixed_interval;  ///< N = 2, 3, 4 in four samples' interval
+  std::vector<PaperVibrationSample> vibration;      ///< the cab over the uniform window, 100 Hz
 };
 
 /// The scenario of the case (for the record and for reuse).
