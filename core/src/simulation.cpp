@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "monorail/core/validation.hpp"
+
 namespace monorail::core {
 
 namespace {
@@ -44,12 +46,8 @@ Result<Success> validate(const SimulationScenario& s) {
         prefixed("reader", validate(s.reader))}) {
     if (!check) return check;
   }
-  if (!(s.imu_rate_hz >= 10.0 && s.imu_rate_hz <= 1000.0)) {
-    return Error{"imu.rate_hz: expected 10 to 1000 Hz, got " + std::to_string(s.imu_rate_hz)};
-  }
-  if (!(s.hang_m >= 0.0 && s.hang_m <= 5.0)) {
-    return Error{"crane.hang_m: expected 0 to 5 m, got " + std::to_string(s.hang_m)};
-  }
+  if (auto rate = requireInRange("imu.rate_hz", s.imu_rate_hz, 10.0, 1000.0); !rate) return rate;
+  if (auto hang = requireInRange("crane.hang_m", s.hang_m, 0.0, 5.0); !hang) return hang;
   double track_length = 0.0;
   for (const TrackSegment& segment : s.track.segments) track_length += segment.length_m;
   const double end = SpeedProfile(s.motion).end_chainage_m();

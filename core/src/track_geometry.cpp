@@ -136,13 +136,6 @@ double TrackGeometry::headingAt(const Local& at) const {
          0.5 * (seg.curvature_end_per_m - seg.curvature_start_per_m) * x * x / seg.length_m;
 }
 
-double TrackGeometry::heading_rad(double s_m) const {
-  return headingAt(locate(s_m));
-}
-double TrackGeometry::grade(double s_m) const {
-  return gradeAt(locate(s_m));
-}
-
 Eigen::Vector3d TrackGeometry::tangent(double s_m) const {
   const Local at = locate(s_m);
   const double heading = headingAt(at);

@@ -43,8 +43,6 @@ class TrackGeometry {
   explicit TrackGeometry(const TrackGeometryConfig& config);  ///< config must be valid
 
   double length_m() const { return total_length_m_; }
-  double heading_rad(double s_m) const;  ///< CCW from East
-  double grade(double s_m) const;
   Eigen::Vector3d position_a(double s_m) const;
   /// Pose of a unit of `wheelbase_m` at a chainage moving in time (value, rate, acceleration).
   TrackPose pose(const Jet& s_m, double wheelbase_m) const;
