@@ -244,7 +244,9 @@ core::Result<core::SimulationScenario> loadScenario(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& error) {
-    return core::Error{path + ":" + std::to_string(error.source().begin.line) + ": " +
+    // Line 0 means the file itself could not be read.
+    const auto line = error.source().begin.line;
+    return core::Error{path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
                        std::string(error.description())};
   }
   core::SimulationScenario scenario;

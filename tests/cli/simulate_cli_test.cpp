@@ -106,6 +106,15 @@ grade = "perfect"
   EXPECT_LT(attitude, 5.7e-5);
 }
 
+TEST(SimulateCli, AMissingScenarioFileExitsWithTwo) {
+  testing::ScratchDirectory dir;
+  const ToolRun run = runTool("simulate --scenario " + dir.path("none.toml") +
+                              " --seed 1 --out-dir " + dir.path("out"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.output, "monorail simulate: " + dir.path("none.toml") +
+                            ": File could not be opened for reading\n");
+}
+
 struct BadScenario {
   const char* name;
   std::string contents;
