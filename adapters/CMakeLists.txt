@@ -8,6 +8,7 @@ add_library(monorail_adapters
   src/nav_csv.cpp
   src/scenario_file.cpp
   src/simulation_csv.cpp
+  src/track_files.cpp
 )
 target_include_directories(monorail_adapters PUBLIC include)
 target_link_libraries(monorail_adapters PUBLIC monorail_core PRIVATE tomlplusplus::tomlplusplus)

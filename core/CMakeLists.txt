@@ -17,6 +17,7 @@ add_library(monorail_core
   src/strapdown.cpp
   src/track_geometry.cpp
   src/track_irregularity.cpp
+  src/track_map.cpp
 )
 target_include_directories(monorail_core PUBLIC include)
 target_link_libraries(monorail_core PUBLIC Eigen3::Eigen)

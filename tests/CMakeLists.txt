@@ -12,6 +12,7 @@ add_executable(core_tests
   core/rfid_model_test.cpp
   core/rotation_test.cpp
   core/strapdown_test.cpp
+  core/track_map_test.cpp
   core/track_irregularity_test.cpp
 )
 # libquadmath: the coning and sculling residuals are evaluated in quadruple precision.
@@ -23,6 +24,7 @@ add_executable(adapter_tests
   adapters/csv_test.cpp
   adapters/imu_csv_test.cpp
   adapters/nav_csv_test.cpp
+  adapters/track_files_test.cpp
 )
 target_link_libraries(adapter_tests PRIVATE monorail_adapters GTest::gtest_main)
 gtest_discover_tests(adapter_tests DISCOVERY_MODE PRE_TEST)

@@ -88,4 +88,53 @@ Eigen::Vector3d geodeticRate(const LatitudeTerms& terms, double h_m, const Eigen
   return {v_n.y() / rm_h, v_n.x() / (rn_h * terms.cos_lat), v_n.z()};
 }
 
+Eigen::Vector3d ecefFromGeodetic(const Geodetic& position) {
+  const double n = primeVerticalRadius_m(position.lat_rad);
+  const double cl = std::cos(position.lat_rad);
+  return {(n + position.h_m) * cl * std::cos(position.lon_rad),
+          (n + position.h_m) * cl * std::sin(position.lon_rad),
+          (n * (1.0 - wgs84::kEccentricitySquared) + position.h_m) * std::sin(position.lat_rad)};
+}
+
+Geodetic geodeticFromEcef(const Eigen::Vector3d& r) {
+  const double e2 = wgs84::kEccentricitySquared;
+  const double radial = std::hypot(r.x(), r.y());
+  Geodetic out;
+  out.lon_rad = std::atan2(r.y(), r.x());
+  // Fixed-point iteration on latitude (Heiskanen & Moritz 5-41): converges to rounding in a
+  // few steps near the surface.
+  double lat = std::atan2(r.z(), radial * (1.0 - e2));
+  for (int iteration = 0; iteration < 6; ++iteration) {
+    const double n = primeVerticalRadius_m(lat);
+    const double h = radial / std::cos(lat) - n;
+    lat = std::atan2(r.z(), radial * (1.0 - e2 * n / (n + h)));
+  }
+  out.lat_rad = lat;
+  out.h_m = radial / std::cos(lat) - primeVerticalRadius_m(lat);
+  return out;
+}
+
+Eigen::Matrix3d ecefFromEnu(const Geodetic& position) {
+  const double sl = std::sin(position.lat_rad);
+  const double cl = std::cos(position.lat_rad);
+  const double so = std::sin(position.lon_rad);
+  const double co = std::cos(position.lon_rad);
+  Eigen::Matrix3d c;
+  c << -so, -sl * co, cl * co, co, -sl * so, cl * so, 0.0, cl, sl;
+  return c;
+}
+
+LocalFrame::LocalFrame(const Geodetic& origin)
+    : origin_(origin),
+      origin_ecef_(ecefFromGeodetic(origin)),
+      ecef_from_local_(ecefFromEnu(origin)) {}
+
+Eigen::Vector3d LocalFrame::enu(const Geodetic& position) const {
+  return ecef_from_local_.transpose() * (ecefFromGeodetic(position) - origin_ecef_);
+}
+
+Geodetic LocalFrame::geodetic(const Eigen::Vector3d& enu_m) const {
+  return geodeticFromEcef(origin_ecef_ + ecef_from_local_ * enu_m);
+}
+
 }  // namespace monorail::core

@@ -17,25 +17,6 @@ constexpr std::array<double, 5> kNodes{-0.9061798459386640, -0.5384693101056831,
 constexpr std::array<double, 5> kWeights{0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
                                          0.4786286704993665, 0.2369268850561891};
 
-/// Columns E, N, U of the local ENU frame at a position, in ECEF.
-Eigen::Matrix3d ecefFromEnu(const Geodetic& position) {
-  const double sl = std::sin(position.lat_rad);
-  const double cl = std::cos(position.lat_rad);
-  const double so = std::sin(position.lon_rad);
-  const double co = std::cos(position.lon_rad);
-  Eigen::Matrix3d c;
-  c << -so, -sl * co, cl * co, co, -sl * so, cl * so, 0.0, cl, sl;
-  return c;
-}
-
-Eigen::Vector3d ecefFromGeodetic(const Geodetic& position) {
-  const double n = primeVerticalRadius_m(position.lat_rad);
-  const double cl = std::cos(position.lat_rad);
-  return {(n + position.h_m) * cl * std::cos(position.lon_rad),
-          (n + position.h_m) * cl * std::sin(position.lon_rad),
-          (n * (1.0 - wgs84::kEccentricitySquared) + position.h_m) * std::sin(position.lat_rad)};
-}
-
 JetMatrix3 trackFrame(const Jet& heading, const Jet& pitch) {
   // Rz(heading) Ry(-pitch): x along the rail, y left, z up, as the body convention.
   const Jet ch = cos(heading);
@@ -85,7 +66,8 @@ Result<Success> validate(const TrackGeometryConfig& config) {
   return Success{};
 }
 
-TrackGeometry::TrackGeometry(const TrackGeometryConfig& config) : config_(config) {
+TrackGeometry::TrackGeometry(const TrackGeometryConfig& config)
+    : config_(config), frame_(config.anchor) {
   double heading = config.initial_heading_rad;
   for (const TrackSegment& segment : config.segments) {
     segment_start_m_.push_back(total_length_m_);
@@ -193,12 +175,24 @@ TrackPose TrackGeometry::pose(const Jet& s_m, double wheelbase_m) const {
     const TrackSegment& seg = config_.segments[at.segment];
     return grade ? (seg.grade_end - seg.grade_start) / seg.length_m : curvature(at);
   };
-  const double mean_heading = integral(0, s - 0.5 * w, s + 0.5 * w) / w;
-  const double heading_rate = (headingAt(front) - headingAt(rear)) / w;
-  const double heading_second = (segmentRate(front, false) - segmentRate(rear, false)) / w;
-  const double mean_grade = integral(1, s - 0.5 * w, s + 0.5 * w) / w;
-  const double grade_rate = (gradeAt(front) - gradeAt(rear)) / w;
-  const double grade_second = (segmentRate(front, true) - segmentRate(rear, true)) / w;
+  // A unit of no length (w = 0) turns with the rail at its point.
+  const bool point = !(w > 1e-9);
+  const Local here_for_point = locate(s);
+  const double mean_heading =
+      point ? headingAt(here_for_point) : integral(0, s - 0.5 * w, s + 0.5 * w) / w;
+  const double heading_rate =
+      point ? curvature(here_for_point) : (headingAt(front) - headingAt(rear)) / w;
+  const double heading_second =
+      point ? (config_.segments[here_for_point.segment].curvature_end_per_m -
+               config_.segments[here_for_point.segment].curvature_start_per_m) /
+                  config_.segments[here_for_point.segment].length_m
+            : (segmentRate(front, false) - segmentRate(rear, false)) / w;
+  const double mean_grade =
+      point ? gradeAt(here_for_point) : integral(1, s - 0.5 * w, s + 0.5 * w) / w;
+  const double grade_rate =
+      point ? segmentRate(here_for_point, true) : (gradeAt(front) - gradeAt(rear)) / w;
+  const double grade_second =
+      point ? 0.0 : (segmentRate(front, true) - segmentRate(rear, true)) / w;
   const double q = 1.0 / (1.0 + mean_grade * mean_grade);
   const Jet heading = compose(s_m, mean_heading, heading_rate, heading_second);
   const Jet pitch = compose(s_m, std::atan(mean_grade), grade_rate * q,
@@ -228,30 +222,15 @@ TrackPose TrackGeometry::pose(const Jet& s_m, double wheelbase_m) const {
 }
 
 Geodetic TrackGeometry::geodetic(const Eigen::Vector3d& p_a) const {
-  const Eigen::Vector3d r = ecefFromGeodetic(config_.anchor) + ecefFromEnu(config_.anchor) * p_a;
-  const double e2 = wgs84::kEccentricitySquared;
-  const double radial = std::hypot(r.x(), r.y());
-  Geodetic out;
-  out.lon_rad = std::atan2(r.y(), r.x());
-  // Fixed-point iteration on latitude (Heiskanen & Moritz 5-41): converges to rounding in a
-  // few steps near the surface.
-  double lat = std::atan2(r.z(), radial * (1.0 - e2));
-  for (int iteration = 0; iteration < 6; ++iteration) {
-    const double n = primeVerticalRadius_m(lat);
-    const double h = radial / std::cos(lat) - n;
-    lat = std::atan2(r.z(), radial * (1.0 - e2 * n / (n + h)));
-  }
-  out.lat_rad = lat;
-  out.h_m = radial / std::cos(lat) - primeVerticalRadius_m(lat);
-  return out;
+  return frame_.geodetic(p_a);
 }
 
 Eigen::Matrix3d TrackGeometry::ecefFromAnchor() const {
-  return ecefFromEnu(config_.anchor);
+  return frame_.ecefFromLocal();
 }
 
 Eigen::Matrix3d TrackGeometry::localFromAnchor(const Geodetic& position) const {
-  return ecefFromEnu(position).transpose() * ecefFromEnu(config_.anchor);
+  return ecefFromEnu(position).transpose() * frame_.ecefFromLocal();
 }
 
 }  // namespace monorail::core

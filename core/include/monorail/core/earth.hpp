@@ -1,6 +1,7 @@
 #pragma once
 // WGS-84 Earth model in the local-level East-North-Up navigation frame.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace monorail::core {
 
@@ -67,5 +68,28 @@ EarthQuantities earthQuantities(const LatitudeTerms& terms, double h_m, const Ei
 /// Rate of change of latitude, longitude and height for a velocity in ENU.
 Eigen::Vector3d geodeticRate(const Geodetic& position, const Eigen::Vector3d& v_n);
 Eigen::Vector3d geodeticRate(const LatitudeTerms& terms, double h_m, const Eigen::Vector3d& v_n);
+
+/// Earth-centred, Earth-fixed position of a geodetic one, m.
+Eigen::Vector3d ecefFromGeodetic(const Geodetic& position);
+/// Geodetic position of an ECEF one (fixed-point iteration, exact to rounding near the surface).
+Geodetic geodeticFromEcef(const Eigen::Vector3d& r_e);
+/// Columns East, North, Up of the local frame at `position`, in ECEF: C_en.
+Eigen::Matrix3d ecefFromEnu(const Geodetic& position);
+
+/// A fixed local East-North-Up frame at an origin, for survey-sized distances.
+class LocalFrame {
+ public:
+  explicit LocalFrame(const Geodetic& origin);
+  Eigen::Vector3d enu(const Geodetic& position) const;
+  Geodetic geodetic(const Eigen::Vector3d& enu_m) const;
+  const Geodetic& origin() const { return origin_; }
+  /// C_ea: the frame's axes in ECEF.
+  const Eigen::Matrix3d& ecefFromLocal() const { return ecef_from_local_; }
+
+ private:
+  Geodetic origin_;
+  Eigen::Vector3d origin_ecef_;
+  Eigen::Matrix3d ecef_from_local_;
+};
 
 }  // namespace monorail::core

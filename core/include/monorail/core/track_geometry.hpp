@@ -69,6 +69,7 @@ class TrackGeometry {
   double integral(int which, double a, double b) const;
 
   TrackGeometryConfig config_;
+  LocalFrame frame_;
   std::vector<double> segment_start_m_;
   std::vector<double> segment_start_heading_rad_;
   double total_length_m_ = 0.0;

@@ -1,0 +1,21 @@
+#pragma once
+// The surveyed track files: track.csv (chainage_m,lat_deg,lon_deg,h_m) and tags.csv
+// (epc,chainage_m[,sigma_m]). Errors name the file and line: a bad number, a bad EPC, or what
+// the track map's checks found about that record.
+#include <string>
+
+#include "monorail/core/result.hpp"
+#include "monorail/core/track_map.hpp"
+
+namespace monorail::adapters {
+
+inline constexpr const char* kTrackCsvHeader = "chainage_m,lat_deg,lon_deg,h_m";
+inline constexpr const char* kTagsCsvHeader = "epc,chainage_m";
+inline constexpr const char* kTagsWithSigmaCsvHeader = "epc,chainage_m,sigma_m";
+
+/// Loads both files; tags without a sigma column get `default_sigma_m`.
+core::Result<core::TrackMap> loadTrackMap(const std::string& track_path,
+                                          const std::string& tags_path,
+                                          double default_sigma_m = 0.01);
+
+}  // namespace monorail::adapters
