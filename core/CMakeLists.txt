@@ -11,6 +11,7 @@ add_library(monorail_core
   src/imu_sample_checker.cpp
   src/paper_case.cpp
   src/rfid_model.cpp
+  src/rfid_pass.cpp
   src/rotation.cpp
   src/simulation.cpp
   src/speed_profile.cpp

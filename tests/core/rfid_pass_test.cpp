@@ -1,0 +1,111 @@
+#include "monorail/core/rfid_pass.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "monorail/core/track_geometry.hpp"
+
+namespace monorail::core {
+namespace {
+
+constexpr double kSpeed_mps = 2.0;
+
+struct PassRun {
+  std::vector<RfidFix> fixes;
+  std::vector<RfidEvent> events;
+  std::set<std::string> tags_read;
+  int tags_passed = 0;
+};
+
+/// The crane at 2 m/s past tags every 50 m, the navigation perfect, the simulator's reader.
+PassRun drive(const ReaderConfig& reader_config, int extra_unknown_reads = 0) {
+  TrackGeometryConfig geometry_config;
+  geometry_config.segments = {{2100.0, 0.0, 0.0, 0.0, 0.0}};
+  const TrackGeometry geometry(geometry_config);
+  std::vector<TrackVertex> vertices;
+  for (double s = 0.0; s <= 2100.0; s += 1.0)
+    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
+  TagLayoutConfig layout;
+  layout.first_tag_m = 50.0;
+  layout.spacing_m = 50.0;
+  layout.survey_sigma_m = 0.0;  // the survey is exact here: the fix's own error is measured
+  const std::vector<Tag> tags = layTags(layout, 2050.0, 1);
+  std::vector<SurveyedTag> surveyed;
+  for (const Tag& tag : tags) surveyed.push_back({tag.epc, tag.surveyed_chainage_m, 1e-6});
+  const TrackMap map = std::move(TrackMap::build(vertices, surveyed)).value();
+  RfidReaderModel reader(reader_config, tags, 5);
+  RfidPassDetector detector(map, RfidPassConfig{});
+  PassRun run;
+  run.tags_passed = static_cast<int>(tags.size());
+  std::vector<RfidRead> reads;
+  const auto round_ns = static_cast<std::int64_t>(std::llround(1e9 / reader_config.read_rate_hz));
+  for (std::int64_t t_ns = 0; t_ns < 1040'000'000'000; t_ns += round_ns) {
+    const double s = 10.0 + kSpeed_mps * static_cast<double>(t_ns) * 1e-9;
+    reads.clear();
+    reader.round(t_ns, s, reads);
+    for (const RfidRead& read : reads) {
+      run.tags_read.insert(read.epc);
+      // The navigation's chainage at the read's (coarse) timestamp.
+      detector.addRead(read, 10.0 + kSpeed_mps * static_cast<double>(read.t_ns) * 1e-9);
+    }
+    if (extra_unknown_reads > 0 && t_ns == 100 * round_ns) {
+      for (int i = 0; i < extra_unknown_reads; ++i) {
+        detector.addRead({t_ns + i * round_ns, 1, "FFFF0000FFFF0000FFFF0000", 1, -50.0}, s);
+      }
+    }
+    detector.advance(t_ns, s);
+  }
+  run.fixes = detector.takeFixes();
+  run.events = detector.takeEvents();
+  return run;
+}
+
+TEST(RfidPassDetector, FixesLandOnTheTagWithAnHonestSigma) {
+  // GIVEN the default reader (1.2 m zone, 40 Hz, 10 % missed reads, 2 dB RSSI noise)
+  const PassRun run = drive(ReaderConfig{});
+  ASSERT_GT(run.fixes.size(), 30u);
+  double sum = 0.0;
+  double nees = 0.0;
+  int peaks = 0;
+  for (const RfidFix& fix : run.fixes) {
+    const double error = fix.navigation_chainage_m - fix.imu_chainage_m;
+    sum += error;
+    nees += (error / fix.sigma_m) * (error / fix.sigma_m);
+    if (fix.from_rssi_peak) ++peaks;
+  }
+  const double n = static_cast<double>(run.fixes.size());
+  // THEN the fixes are unbiased and a few centimetres good: the mean within 2 cm (the reads'
+  // 1 ms stamps lag the true time by 0.5 ms, 1 mm at 2 m/s; the rest is the RSSI noise over
+  // ~40 fixes) and the normalised squared errors average between 0.3 and 3 (their chi-square
+  // spread over 40 fixes is about 0.2 around 1; the sigma is a model, not a calibration)
+  EXPECT_NEAR(sum / n, 0.0, 0.02);
+  EXPECT_GT(nees / n, 0.3);
+  EXPECT_LT(nees / n, 3.0);
+  EXPECT_GT(peaks, static_cast<int>(0.8 * n));
+  for (const RfidFix& fix : run.fixes) {
+    EXPECT_LT(std::abs(fix.navigation_chainage_m - fix.imu_chainage_m), 0.25) << fix.epc;
+  }
+}
+
+TEST(RfidPassDetector, ReportsEveryTagPassedUnreadAndEveryUnknownBurst) {
+  // GIVEN a reader that stays silent for a fifth of the passes, and 5 reads of a foreign tag
+  ReaderConfig config;
+  config.tag_miss_probability = 0.2;
+  const PassRun run = drive(config, 5);
+  int missed = 0;
+  int unknown = 0;
+  for (const RfidEvent& event : run.events) {
+    if (event.kind == RfidEvent::Kind::kMissedTag) ++missed;
+    if (event.kind == RfidEvent::Kind::kUnknownTag) ++unknown;
+  }
+  // THEN each silent pass is one missed-tag event, and the foreign burst one unknown-tag event
+  EXPECT_EQ(missed, run.tags_passed - static_cast<int>(run.tags_read.size()));
+  EXPECT_GT(missed, 0);
+  EXPECT_EQ(unknown, 1);
+  EXPECT_EQ(run.fixes.size(), run.tags_read.size());
+}
+
+}  // namespace
+}  // namespace monorail::core
