@@ -5,6 +5,7 @@
 // reads or no clear peak, by the middle of the first and last reads. Tags that are not in the
 // survey are reported and ignored; a surveyed tag passed without a read is a missed-tag event.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -68,7 +69,8 @@ class RfidPassDetector {
 
   const TrackMap& map_;
   RfidPassConfig config_;
-  std::unordered_map<std::string, Burst> open_;
+  /// Ordered, so that bursts closing together give their fixes in an order set by the inputs.
+  std::map<std::string, Burst> open_;
   std::unordered_map<std::string, std::int64_t> unknown_reported_;
   std::vector<bool> read_this_pass_;  ///< per surveyed tag, since the antenna reached it
   std::vector<bool> passed_;          ///< per surveyed tag, the antenna is beyond it
