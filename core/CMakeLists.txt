@@ -6,6 +6,7 @@ add_library(monorail_core
   src/crane_dynamics.cpp
   src/driver_model.cpp
   src/earth.cpp
+  src/error_model.cpp
   src/imu_calibration.cpp
   src/imu_error_model.cpp
   src/imu_sample_checker.cpp

@@ -8,6 +8,7 @@ add_executable(core_tests
   core/crane_dynamics_test.cpp
   core/driver_model_test.cpp
   core/earth_test.cpp
+  core/error_model_test.cpp
   core/imu_sample_checker_test.cpp
   core/rfid_model_test.cpp
   core/rfid_pass_test.cpp
