@@ -18,6 +18,7 @@ add_library(monorail_core
   src/speed_profile.cpp
   src/strapdown.cpp
   src/track_geometry.cpp
+  src/track_filter.cpp
   src/track_irregularity.cpp
   src/track_map.cpp
 )

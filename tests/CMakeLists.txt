@@ -14,6 +14,7 @@ add_executable(core_tests
   core/rfid_pass_test.cpp
   core/rotation_test.cpp
   core/strapdown_test.cpp
+  core/track_filter_test.cpp
   core/track_map_test.cpp
   core/track_irregularity_test.cpp
 )

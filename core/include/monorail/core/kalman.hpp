@@ -42,8 +42,13 @@ MeasurementRecord<kMeasurementSize> updateJoseph(
   if (!record.accepted) {
     return record;
   }
-  const Eigen::Matrix<double, kStateSize, kMeasurementSize> gain =
-      s_ldlt.solve(jacobian * covariance).transpose();
+  // K = P H' S^-1, formed without transposing a one-row matrix (GCC 12 warns falsely,
+  // -Warray-bounds, on that inside Eigen).
+  const Eigen::Matrix<double, kStateSize, kMeasurementSize> p_ht =
+      covariance * jacobian.transpose();
+  const Eigen::Matrix<double, kMeasurementSize, kMeasurementSize> s_inverse =
+      s_ldlt.solve(Eigen::Matrix<double, kMeasurementSize, kMeasurementSize>::Identity());
+  const Eigen::Matrix<double, kStateSize, kMeasurementSize> gain = p_ht * s_inverse;
   error_state += gain * record.innovation;
   const Eigen::Matrix<double, kStateSize, kStateSize> i_kh =
       Eigen::Matrix<double, kStateSize, kStateSize>::Identity() - gain * jacobian;
