@@ -4,54 +4,24 @@
 #include <limits>
 #include <string>
 
-#include "monorail/core/kalman.hpp"
-#include "monorail/core/rotation.hpp"
+#include "monorail/core/track_filter.hpp"
 
 namespace monorail::core {
 
 namespace {
 
-// Error state of the fine alignment (phi-angle model, ENU): C_nb_computed = (I - [phi x]) C_nb.
-constexpr int kAttitude = 0;
-constexpr int kVelocity = 3;
-constexpr int kGyroBias = 6;
-constexpr int kAccelBias = 9;
-constexpr int kAlignmentStateSize = 12;
-static_assert(kAccelBias + 3 == kAlignmentStateSize);
-
-using StateVector = Eigen::Matrix<double, kAlignmentStateSize, 1>;
-using StateMatrix = Eigen::Matrix<double, kAlignmentStateSize, kAlignmentStateSize>;
+using namespace error_state;
 
 /// The specific force of a still IMU must be gravity to within this fraction.
 constexpr double kStillnessTolerance = 0.01;
+/// The stand's position is known: a tight measurement that keeps the position error at zero.
+constexpr double kKnownPositionSigma_m = 1e-3;
 
-/// Continuous-time error dynamics (Titterton & Weston ch. 12; Groves eq. 14.64 with phi = -psi):
-///   phi' = -omega_in x phi + M dv - C_nb b_g
-///   dv'  = f_n x phi - (2 omega_ie + omega_en) x dv + C_nb b_a
-StateMatrix errorDynamics(const EarthNavState& state, const Eigen::Vector3d& f_n) {
-  const EarthQuantities earth = earthQuantities(state.position, state.v_n);
-  const Eigen::Matrix3d c_nb = state.q_nb.toRotationMatrix();
-  const double rm_h = earth.meridian_radius_m + state.position.h_m;
-  const double rn_h = earth.prime_vertical_radius_m + state.position.h_m;
-  Eigen::Matrix3d transport_sensitivity = Eigen::Matrix3d::Zero();
-  transport_sensitivity(0, 1) = -1.0 / rm_h;
-  transport_sensitivity(1, 0) = 1.0 / rn_h;
-  transport_sensitivity(2, 0) = std::tan(state.position.lat_rad) / rn_h;
-
-  StateMatrix f = StateMatrix::Zero();
-  f.block<3, 3>(kAttitude, kAttitude) = -skew(earth.omegaIn_n());
-  f.block<3, 3>(kAttitude, kVelocity) = transport_sensitivity;
-  f.block<3, 3>(kAttitude, kGyroBias) = -c_nb;
-  f.block<3, 3>(kVelocity, kAttitude) = skew(f_n);
-  f.block<3, 3>(kVelocity, kVelocity) = -skew(2.0 * earth.omega_ie_n + earth.omega_en_n);
-  f.block<3, 3>(kVelocity, kAccelBias) = c_nb;
-  return f;
-}
-
-StateMatrix initialCovariance(const AlignmentConfig& config) {
-  StateVector sigma;
+ErrorMatrix initialCovariance(const AlignmentConfig& config) {
+  ErrorVector sigma;
   sigma << config.initial_tilt_sigma_rad, config.initial_tilt_sigma_rad,
       config.initial_heading_sigma_rad, Eigen::Vector3d::Constant(config.zero_velocity_sigma_mps),
+      Eigen::Vector3d::Constant(kKnownPositionSigma_m),
       Eigen::Vector3d::Constant(config.gyro_bias_sigma_radps),
       Eigen::Vector3d::Constant(config.accel_bias_sigma_mps2);
   return sigma.array().square().matrix().asDiagonal();
@@ -98,20 +68,21 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
                       config.position};
   Strapdown<EarthFrame> strapdown(config.subsamples, start);
   ImuCalibration biases;
-  StateVector error_state = StateVector::Zero();
-  StateMatrix covariance = initialCovariance(config);
   // White noise per sample of sigma over a period h integrates to a random walk of
   // sigma^2 h per second.
-  const double angle_random_walk =
-      config.gyro_noise_radps * config.gyro_noise_radps * sample_period_s;
-  const double velocity_random_walk =
-      config.accel_noise_mps2 * config.accel_noise_mps2 * sample_period_s;
-  const Eigen::Matrix<double, 3, kAlignmentStateSize> zero_velocity_jacobian =
-      (Eigen::Matrix<double, 3, kAlignmentStateSize>() << Eigen::Matrix3d::Zero(),
-       Eigen::Matrix3d::Identity(), Eigen::Matrix<double, 3, 6>::Zero())
-          .finished();
+  TrackFilterNoise noise;
+  noise.angle_random_walk = config.gyro_noise_radps * config.gyro_noise_radps * sample_period_s;
+  noise.velocity_random_walk = config.accel_noise_mps2 * config.accel_noise_mps2 * sample_period_s;
+  noise.gyro_bias_walk = 0.0;
+  noise.accel_bias_walk = 0.0;
+  TrackFilter filter(initialCovariance(config), noise);
   const Eigen::Matrix3d zero_velocity_noise =
       Eigen::Matrix3d::Identity() * config.zero_velocity_sigma_mps * config.zero_velocity_sigma_mps;
+  MeasurementJacobian<3> known_position = MeasurementJacobian<3>::Zero();
+  known_position.block<3, 3>(0, kPosition).setIdentity();
+  const Eigen::Matrix3d known_position_noise =
+      Eigen::Matrix3d::Identity() * kKnownPositionSigma_m * kKnownPositionSigma_m;
+  const EarthNavState stand = start;
 
   std::int64_t previous_update_ns = start.t_ns;
   for (const ImuSample& sample : window) {
@@ -121,34 +92,18 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
     }
     const double dt_s = secondsFromNanoseconds(update->state.t_ns - previous_update_ns);
     previous_update_ns = update->state.t_ns;
-    const Eigen::Vector3d f_n = update->state.q_nb * update->increment.velocityIncrement() / dt_s;
-    const StateMatrix f_dt = errorDynamics(update->state, f_n) * dt_s;
-    const StateMatrix transition = StateMatrix::Identity() + f_dt + 0.5 * f_dt * f_dt;
-    StateMatrix process_noise = StateMatrix::Zero();
-    process_noise.block<3, 3>(kAttitude, kAttitude)
-        .diagonal()
-        .setConstant(angle_random_walk * dt_s);
-    process_noise.block<3, 3>(kVelocity, kVelocity)
-        .diagonal()
-        .setConstant(velocity_random_walk * dt_s);
-    propagateCovariance(covariance, transition, process_noise);
-
-    // The vehicle is still: the computed velocity is the velocity error.
-    updateJoseph<kAlignmentStateSize, 3>(error_state, covariance, update->state.v_n,
-                                         zero_velocity_jacobian, zero_velocity_noise,
-                                         std::numeric_limits<double>::infinity());
-
-    // Closed loop: feed the estimate back and restart the error state from zero.
-    EarthNavState corrected = update->state;
-    corrected.q_nb =
-        (quaternionFromRotationVector(error_state.segment<3>(kAttitude)) * corrected.q_nb)
-            .normalized();
-    corrected.v_n -= error_state.segment<3>(kVelocity);
-    biases.gyro.bias += error_state.segment<3>(kGyroBias);
-    biases.accel.bias += error_state.segment<3>(kAccelBias);
-    strapdown.setState(corrected);
+    EarthNavState state = update->state;
+    filter.predict(state, state.q_nb * update->increment.velocityIncrement() / dt_s, dt_s);
+    // The vehicle is still at a known place: the computed velocity is the velocity error, and
+    // the computed position's offset from the stand the position error.
+    constexpr double kNoGate = std::numeric_limits<double>::infinity();
+    filter.update<3>(state.v_n, zeroVelocityJacobian(), zero_velocity_noise, kNoGate);
+    filter.update<3>(errorBetween(state, stand).segment<3>(kPosition), known_position,
+                     known_position_noise, kNoGate);
+    // Closed loop: feed the estimate back; the filter restarts from zero.
+    filter.feedback(state, biases);
+    strapdown.setState(state);
     strapdown.setCalibration(biases);
-    error_state.setZero();
   }
 
   AlignmentResult result;
@@ -158,7 +113,7 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
   result.state.position = config.position;
   result.coarse_q_nb = initial_q_nb;
   result.estimated_biases = biases;
-  result.attitude_covariance = covariance.block<3, 3>(kAttitude, kAttitude);
+  result.attitude_covariance = filter.covariance().block<3, 3>(kAttitude, kAttitude);
   result.samples_used = window.size() - window.size() % static_cast<std::size_t>(config.subsamples);
   return result;
 }
