@@ -23,7 +23,7 @@ struct AlignmentConfig {
   /// Prior 1 sigma of the accelerometer bias (30 micro-g, the paper's specification). Keep it
   /// near the sensor's specification: horizontal bias and tilt are one unobservable combination,
   /// and with a prior over three times the true bias the filter was measured to trade tilt for
-  /// bias (7e-5 rad tilt error against a 3.8e-5 rad limit).
+  /// bias (6.1e-5 rad tilt error against a 3.8e-5 rad limit).
   double accel_bias_sigma_mps2 = 2.9e-4;
   /// 1 sigma of the zero-velocity measurement: the stand is still but the cab may sway a
   /// little on its suspension.
