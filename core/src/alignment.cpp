@@ -111,9 +111,7 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
   // Still by assumption: velocity and position are known exactly.
   result.state.v_n.setZero();
   result.state.position = config.position;
-  result.coarse_q_nb = initial_q_nb;
   result.estimated_biases = biases;
-  result.attitude_covariance = filter.covariance().block<3, 3>(kAttitude, kAttitude);
   result.samples_used = window.size() - window.size() % static_cast<std::size_t>(config.subsamples);
   return result;
 }

@@ -61,11 +61,6 @@ ImuSample ClassicalConing::sample(std::int64_t t_start_ns, std::int64_t t_end_ns
   return ImuSample{t_end_ns, dtheta, Eigen::Vector3d::Zero()};
 }
 
-Eigen::Quaterniond ClassicalSculling::attitude(double t_s) const {
-  const double angle = angle_amplitude_rad * std::sin(angular_rate_radps * t_s);
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()));
-}
-
 Eigen::Vector3d ClassicalSculling::velocityAtWholePeriods(double t_s) const {
   // Over a period, the mean of A0 sin(u) sin(theta0 sin u) is A0 J1(theta0), and the mean of
   // A0 sin(u) cos(theta0 sin u) is zero.

@@ -9,19 +9,15 @@
 namespace monorail::core {
 
 Result<Success> validate(const DriverModelConfig& c) {
-  const struct {
-    const char* name;
-    double value, low, high;
-  } fields[] = {
-      {"reaction_delay_s", c.reaction_delay_s, 0.0, 10.0},
-      {"response_time_s", c.response_time_s, 0.05, 30.0},
-      {"max_acceleration_mps2", c.max_acceleration_mps2, 0.01, 3.0},
-      {"max_deceleration_mps2", c.max_deceleration_mps2, 0.01, 5.0},
-      {"max_jerk_mps3", c.max_jerk_mps3, 0.01, 20.0},
-      {"min_stop_deceleration_mps2", c.min_stop_deceleration_mps2, 0.001, 5.0},
-  };
-  for (const auto& f : fields) {
-    if (auto checked = requireInRange(f.name, f.value, f.low, f.high); !checked) return checked;
+  for (const auto& check : {
+           requireInRange("reaction_delay_s", c.reaction_delay_s, 0.0, 10.0),
+           requireInRange("response_time_s", c.response_time_s, 0.05, 30.0),
+           requireInRange("max_acceleration_mps2", c.max_acceleration_mps2, 0.01, 3.0),
+           requireInRange("max_deceleration_mps2", c.max_deceleration_mps2, 0.01, 5.0),
+           requireInRange("max_jerk_mps3", c.max_jerk_mps3, 0.01, 20.0),
+           requireInRange("min_stop_deceleration_mps2", c.min_stop_deceleration_mps2, 0.001, 5.0),
+       }) {
+    if (!check) return check;
   }
   return Success{};
 }

@@ -23,20 +23,16 @@ Jet raisedCosine(double tau, double duration, double peak) {
 }  // namespace
 
 Result<Success> validate(const SpeedProfileConfig& c) {
-  const struct {
-    const char* name;
-    double value, low, high;
-  } fields[] = {
-      {"start_chainage_m", c.start_chainage_m, 0.0, 1e6},
-      {"start_dwell_s", c.start_dwell_s, 0.0, 1e5},
-      {"cruise_speed_mps", c.cruise_speed_mps, 0.01, 10.0},
-      {"peak_acceleration_mps2", c.peak_acceleration_mps2, 0.01, 3.0},
-      {"peak_deceleration_mps2", c.peak_deceleration_mps2, 0.01, 5.0},
-      {"cruise_distance_m", c.cruise_distance_m, 0.0, 1e6},
-      {"end_dwell_s", c.end_dwell_s, 0.0, 1e5},
-  };
-  for (const auto& f : fields) {
-    if (auto checked = requireInRange(f.name, f.value, f.low, f.high); !checked) return checked;
+  for (const auto& check : {
+           requireInRange("start_chainage_m", c.start_chainage_m, 0.0, 1e6),
+           requireInRange("start_dwell_s", c.start_dwell_s, 0.0, 1e5),
+           requireInRange("cruise_speed_mps", c.cruise_speed_mps, 0.01, 10.0),
+           requireInRange("peak_acceleration_mps2", c.peak_acceleration_mps2, 0.01, 3.0),
+           requireInRange("peak_deceleration_mps2", c.peak_deceleration_mps2, 0.01, 5.0),
+           requireInRange("cruise_distance_m", c.cruise_distance_m, 0.0, 1e6),
+           requireInRange("end_dwell_s", c.end_dwell_s, 0.0, 1e5),
+       }) {
+    if (!check) return check;
   }
   return Success{};
 }

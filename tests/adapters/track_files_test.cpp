@@ -51,5 +51,20 @@ TEST(LoadTrackMap, NamesFileAndLineOfABadRecord) {
             nan + ":2: column 2 (lat_deg): expected a finite number, got 'nan'");
 }
 
+TEST(LoadTrackMap, RefusesAWrongHeaderAndAnEmptyFile) {
+  testing::ScratchDirectory dir;
+  const auto track = dir.file("track.csv", "chainage,lat,lon,h\n0,39.9,116.3,0\n");
+  const auto tags = dir.file("tags.csv", "epc,chainage_m\n");
+  auto wrong = loadTrackMap(track, tags);
+  ASSERT_FALSE(wrong);
+  EXPECT_EQ(wrong.error().message,
+            track + ":1: expected the header '" + kTrackCsvHeader + "', got 'chainage,lat,lon,h'");
+  const auto empty = dir.file("empty.csv", "# nothing surveyed\n");
+  auto nothing = loadTrackMap(empty, tags);
+  ASSERT_FALSE(nothing);
+  EXPECT_EQ(nothing.error().message,
+            empty + ": empty file; expected the header '" + kTrackCsvHeader + "'");
+}
+
 }  // namespace
 }  // namespace monorail::adapters

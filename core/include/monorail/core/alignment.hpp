@@ -34,10 +34,8 @@ struct AlignmentConfig {
 
 struct AlignmentResult {
   EarthNavState state;              ///< at the end of the window, velocity zero
-  Eigen::Quaterniond coarse_q_nb;   ///< the analytic solution the fine alignment began from
   ImuCalibration estimated_biases;  ///< observable bias components found by the filter
-  Eigen::Matrix3d attitude_covariance = Eigen::Matrix3d::Zero();  ///< rad^2, n frame
-  std::size_t samples_used = 0;  ///< the window's samples the state has integrated
+  std::size_t samples_used = 0;     ///< the window's samples the state has integrated
 };
 
 /// q_nb from mean specific force and body rate of a still IMU at a latitude (the TRIAD /

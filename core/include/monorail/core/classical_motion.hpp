@@ -48,7 +48,6 @@ struct ClassicalSculling {
   double angular_rate_radps = 0.0;    ///< W
   double accel_amplitude_mps2 = 0.0;  ///< A0
 
-  Eigen::Quaterniond attitude(double t_s) const;
   /// Exact inertial velocity at a whole number of periods after t = 0.
   Eigen::Vector3d velocityAtWholePeriods(double t_s) const;
   ImuSample sample(std::int64_t t_start_ns, std::int64_t t_end_ns) const;

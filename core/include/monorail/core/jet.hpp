@@ -40,9 +40,6 @@ struct Jet {
                          (2.0 * b.first * b.first * inverse - b.second) * inverse * inverse};
     return a * reciprocal;
   }
-  friend bool operator<(const Jet& a, const Jet& b) { return a.value < b.value; }
-  friend bool operator>(const Jet& a, const Jet& b) { return a.value > b.value; }
-  friend bool operator==(const Jet& a, const Jet& b) { return a.value == b.value; }
 };
 
 /// f(a) for f with value f0, derivative f1 and second derivative f2 at a.value (chain rule).

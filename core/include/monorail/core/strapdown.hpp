@@ -77,7 +77,6 @@ class Strapdown {
         corrector_(calibration),
         last_sample_end_ns_(initial.t_ns) {}
 
-  int subsamples() const { return subsamples_; }
   const State& state() const { return state_; }
   /// Replaces the state, e.g. after a filter's closed-loop correction. Pending sub-samples
   /// are kept: they belong to the update in progress.

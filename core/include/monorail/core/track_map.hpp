@@ -38,9 +38,6 @@ class TrackMap {
   /// ("vertex 12: ...", "tag 3: ...").
   static Result<TrackMap> build(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> tags);
 
-  double startChainage_m() const { return vertices_.front().chainage_m; }
-  double endChainage_m() const { return vertices_.back().chainage_m; }
-
   TrackProjection project(const Geodetic& position) const;
   /// Unit tangent of the rail (direction of increasing chainage) in the local ENU frame of the
   /// first vertex; grade (rise over run); horizontal curvature (left positive), 1/m.
