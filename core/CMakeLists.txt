@@ -16,14 +16,18 @@ add_library(monorail_core
   src/rotation.cpp
   src/simulation.cpp
   src/speed_profile.cpp
+  src/stop_advisor.cpp
+  src/stop_trial.cpp
   src/strapdown.cpp
   src/track_geometry.cpp
   src/track_filter.cpp
   src/track_irregularity.cpp
   src/track_map.cpp
+  src/track_navigator.cpp
 )
 target_include_directories(monorail_core PUBLIC include)
-target_link_libraries(monorail_core PUBLIC Eigen3::Eigen)
+find_package(Threads REQUIRED)  # the stop trial runs its stops in parallel
+target_link_libraries(monorail_core PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
 
 # Enforce the layout rule: any include that is neither Eigen, the standard library nor core
 # itself stops the configure step, so a stray DDS or logging header never slips in.

@@ -13,9 +13,11 @@ add_executable(core_tests
   core/rfid_model_test.cpp
   core/rfid_pass_test.cpp
   core/rotation_test.cpp
+  core/stop_advisor_test.cpp
   core/strapdown_test.cpp
   core/track_filter_test.cpp
   core/track_map_test.cpp
+  core/track_navigator_test.cpp
   core/track_irregularity_test.cpp
 )
 # libquadmath: the coning and sculling residuals are evaluated in quadruple precision.
@@ -27,12 +29,13 @@ add_executable(adapter_tests
   adapters/csv_test.cpp
   adapters/imu_csv_test.cpp
   adapters/nav_csv_test.cpp
+  adapters/rfid_csv_test.cpp
   adapters/track_files_test.cpp
 )
 target_link_libraries(adapter_tests PRIVATE monorail_adapters GTest::gtest_main)
 gtest_discover_tests(adapter_tests DISCOVERY_MODE PRE_TEST)
 
-add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
+add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE monorail_adapters GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE MONORAIL_TOOL="$<TARGET_FILE:monorail>")
 add_dependencies(cli_tests monorail)

@@ -1,6 +1,8 @@
 #include "monorail/adapters/csv.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -69,6 +71,12 @@ core::Result<core::Success> parseNumericRecord(std::string_view line, std::span<
     values[i] = *value;
   }
   return core::Success{};
+}
+
+bool isEpc(std::string_view field) {
+  return field.size() >= 4 && field.size() <= 64 && field.size() % 4 == 0 &&
+         std::all_of(field.begin(), field.end(),
+                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
 }
 
 std::string quoteField(std::string_view field) {

@@ -2,6 +2,8 @@
 
 #include <numbers>
 
+#include "monorail/adapters/rfid_csv.hpp"
+
 namespace monorail::adapters {
 
 namespace {
@@ -20,7 +22,7 @@ core::Result<std::unique_ptr<SimulationCsvSink>> SimulationCsvSink::create(
     const char* name;
     const char* header;
   } files[] = {
-      {&sink->rfid_, "/rfid.csv", "t,reader_id,epc,antenna,rssi_dbm"},
+      {&sink->rfid_, "/rfid.csv", kRfidCsvHeader},
       {&sink->truth_, "/truth.csv",
        "t,chainage_m,speed_mps,qw,qx,qy,qz,lat_deg,lon_deg,h_m,v_e,v_n,v_u"},
       {&sink->track_, "/track.csv", "chainage_m,lat_deg,lon_deg,h_m"},

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -31,13 +30,6 @@ core::Result<std::size_t> openWithHeader(LineReader& lines,
                        ": expected the header '" + *headers.begin() + "', got " + quoteField(line)};
   }
   return core::Error{lines.path() + ": empty file; expected the header '" + *headers.begin() + "'"};
-}
-
-bool isEpc(std::string_view epc) {
-  // EPCs are written as hexadecimal, a whole number of 16-bit words (96-bit: 24 digits).
-  return epc.size() >= 4 && epc.size() <= 64 && epc.size() % 4 == 0 &&
-         std::all_of(epc.begin(), epc.end(),
-                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
 }
 
 /// "vertex 12: ..." or "tag 3 (...): ..." from the track map becomes "file:line: ...".

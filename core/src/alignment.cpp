@@ -112,6 +112,7 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
   result.state.v_n.setZero();
   result.state.position = config.position;
   result.estimated_biases = biases;
+  result.covariance = filter.covariance();
   result.samples_used = window.size() - window.size() % static_cast<std::size_t>(config.subsamples);
   return result;
 }

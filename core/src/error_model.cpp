@@ -71,17 +71,12 @@ MeasurementJacobian<2> trackConstraintJacobian(const Eigen::Vector3d& left_n,
   return h;
 }
 
-Eigen::Vector2d lateralVerticalVelocity_b(const EarthNavState& state) {
-  return (state.q_nb.conjugate() * state.v_n).tail<2>();
-}
-
-MeasurementJacobian<2> nonHolonomicJacobian(const EarthNavState& state) {
-  // v_b,nav = C_bn (I + [phi x]) (v + dv) = v_b + C_bn dv - C_bn [v x] phi, to first order.
-  const Eigen::Matrix3d c_bn = state.q_nb.conjugate().toRotationMatrix();
-  MeasurementJacobian<3> full = MeasurementJacobian<3>::Zero();
-  full.block<3, 3>(0, kAttitude) = -c_bn * skew(state.v_n);
-  full.block<3, 3>(0, kVelocity) = c_bn;
-  return full.bottomRows<2>();
+MeasurementJacobian<2> railVelocityJacobian(const Eigen::Vector3d& left_n,
+                                            const Eigen::Vector3d& up_n) {
+  MeasurementJacobian<2> h = MeasurementJacobian<2>::Zero();
+  h.block<1, 3>(0, kVelocity) = left_n.transpose();
+  h.block<1, 3>(1, kVelocity) = up_n.transpose();
+  return h;
 }
 
 MeasurementJacobian<3> zeroVelocityJacobian() {

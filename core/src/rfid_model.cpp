@@ -30,7 +30,11 @@ Result<Success> validate(const TagLayoutConfig& c) {
 std::vector<Tag> layTags(const TagLayoutConfig& config, double track_length_m, std::uint64_t seed) {
   GaussianSource gaussian(seed);
   std::vector<Tag> tags;
-  for (double s = config.first_tag_m; s <= track_length_m; s += config.spacing_m) {
+  // A tag sits on a beam, not at the rail's very end, where its survey could put it off the
+  // track.
+  constexpr double kEndClearance_m = 1.0;
+  for (double s = config.first_tag_m; s <= track_length_m - kEndClearance_m;
+       s += config.spacing_m) {
     Tag tag;
     tag.epc = epcOf(tags.size() + 1);
     tag.true_chainage_m = s;

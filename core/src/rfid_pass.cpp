@@ -10,10 +10,16 @@
 
 namespace monorail::core {
 
+namespace {
+/// Below this read spacing the edges are no sharper: the zone's own edge is not a knife's.
+constexpr double kMinimumSpacing_m = 0.02;
+}  // namespace
+
 Result<Success> validate(const RfidPassConfig& c) {
   for (auto check : {requireInRange("burst_gap_s", c.burst_gap_s, 0.01, 10.0),
                      requireInRange("antenna_offset_m", c.antenna_offset_m, -50.0, 50.0),
                      requireInRange("read_zone_m", c.read_zone_m, 0.05, 20.0),
+                     requireInRange("read_miss_probability", c.read_miss_probability, 0.0, 0.9),
                      requireInRange("min_reads_for_peak", c.min_reads_for_peak, 3.0, 1000.0)}) {
     if (!check) return check;
   }
@@ -70,6 +76,35 @@ void RfidPassDetector::advance(std::int64_t t_ns, double navigation_chainage_m) 
   }
 }
 
+std::optional<RfidPassDetector::Estimate> RfidPassDetector::rssiPeak(
+    const std::vector<Sample>& samples, double middle) {
+  // Least-squares parabola of RSSI in chainage about the burst's middle; its vertex is abreast.
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d right = Eigen::Vector3d::Zero();
+  for (const Sample& s : samples) {
+    const double x = s.chainage_m - middle;
+    const Eigen::Vector3d row(1.0, x, x * x);
+    normal += row * row.transpose();
+    right += row * s.rssi_dbm;
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> solver(normal);
+  const Eigen::Vector3d p = solver.solve(right);
+  const double vertex = -p(1) / (2.0 * p(2));
+  const double half_span = 0.5 * (samples.back().chainage_m - samples.front().chainage_m);
+  if (!(p(2) < 0.0 && std::abs(vertex) < half_span)) return std::nullopt;
+  double residual = 0.0;
+  for (const Sample& s : samples) {
+    const double x = s.chainage_m - middle;
+    residual += std::pow(s.rssi_dbm - (p(0) + p(1) * x + p(2) * x * x), 2);
+  }
+  const double variance = residual / static_cast<double>(samples.size() - 3);
+  const Eigen::Matrix3d covariance = variance * solver.solve(Eigen::Matrix3d::Identity());
+  // Vertex -b/2c: gradient (-1/2c, b/2c^2) against (b, c).
+  const Eigen::Vector2d gradient(-1.0 / (2.0 * p(2)), p(1) / (2.0 * p(2) * p(2)));
+  return Estimate{middle + vertex,
+                  std::sqrt(gradient.dot(covariance.bottomRightCorner<2, 2>() * gradient))};
+}
+
 RfidFix RfidPassDetector::fixOf(const SurveyedTag& tag, const Burst& burst) const {
   const std::vector<Sample>& samples = burst.samples;
   RfidFix fix;
@@ -78,38 +113,27 @@ RfidFix RfidPassDetector::fixOf(const SurveyedTag& tag, const Burst& burst) cons
   fix.imu_chainage_m = tag.chainage_m - config_.antenna_offset_m;
   const double first = samples.front().chainage_m;
   const double last = samples.back().chainage_m;
-  // Edges: the reads start and stop about half a read spacing inside the zone on either side.
-  const double spacing = samples.size() > 1 ? (last - first) / (samples.size() - 1) : 0.0;
-  double abreast = 0.5 * (first + last);
-  double timing_sigma = std::max(spacing, 0.02) / std::sqrt(6.0);
+  // Edges: the first read comes up to one read spacing inside the zone, uniformly, and the
+  // last as far inside the other edge; at a steady speed over the burst the two offsets are
+  // one phase, so their middle is off by that phase less half a spacing (variance 1/12 of a
+  // spacing squared). Rounds missed at either edge add a geometric number of spacings each
+  // (variance q/(1-q)^2 for a miss probability q), of which the middle has half.
+  const double spacing =
+      samples.size() > 1 ? (last - first) / static_cast<double>(samples.size() - 1) : 0.0;
+  const double edges = 0.5 * (first + last);
+  const double q = config_.read_miss_probability;
+  const double edges_sigma = std::max(spacing, kMinimumSpacing_m) *
+                             std::sqrt(1.0 / 12.0 + q / (2.0 * (1.0 - q) * (1.0 - q)));
+  double abreast = edges;
+  double timing_sigma = edges_sigma;
   if (fix.reads >= config_.min_reads_for_peak && last - first > 0.05) {
-    // Least-squares parabola of RSSI in chainage about the burst's middle; its vertex is abreast.
-    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d right = Eigen::Vector3d::Zero();
-    const double middle = abreast;
-    for (const Sample& s : samples) {
-      const Eigen::Vector3d row(1.0, s.chainage_m - middle,
-                                (s.chainage_m - middle) * (s.chainage_m - middle));
-      normal += row * row.transpose();
-      right += row * s.rssi_dbm;
-    }
-    const Eigen::LDLT<Eigen::Matrix3d> solver(normal);
-    const Eigen::Vector3d p = solver.solve(right);
-    const double vertex = -p(1) / (2.0 * p(2));
-    if (p(2) < 0.0 && std::abs(vertex) < 0.5 * (last - first)) {
-      double residual = 0.0;
-      for (const Sample& s : samples) {
-        const double x = s.chainage_m - middle;
-        residual += std::pow(s.rssi_dbm - (p(0) + p(1) * x + p(2) * x * x), 2);
-      }
-      const double variance = residual / (samples.size() - 3);
-      const Eigen::Matrix3d covariance = variance * solver.solve(Eigen::Matrix3d::Identity());
-      // Vertex -b/2c: gradient (-1/2c, b/2c^2) against (b, c).
-      const Eigen::Vector2d gradient(-1.0 / (2.0 * p(2)), p(1) / (2.0 * p(2) * p(2)));
-      const double vertex_sigma =
-          std::sqrt(gradient.dot(covariance.bottomRightCorner<2, 2>() * gradient));
-      abreast = middle + vertex;
-      timing_sigma = std::min(vertex_sigma, timing_sigma * 3.0);
+    if (const auto peak = rssiPeak(samples, edges)) {
+      // Two independent estimates (read timing against RSSI noise): weigh them by their
+      // variances.
+      const double w_edges = 1.0 / (edges_sigma * edges_sigma);
+      const double w_peak = 1.0 / (peak->sigma_m * peak->sigma_m);
+      abreast = (w_edges * edges + w_peak * peak->chainage_m) / (w_edges + w_peak);
+      timing_sigma = 1.0 / std::sqrt(w_edges + w_peak);
       fix.from_rssi_peak = true;
     }
   }

@@ -9,14 +9,6 @@ namespace monorail::core {
 
 namespace {
 
-/// Independent streams from one seed (splitmix64 of seed and stream).
-std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
 enum Stream : std::uint64_t { kVertical, kLateral, kImuNoise, kSurvey, kReader };
 
 Result<Success> prefixed(const char* section, Result<Success> result) {
@@ -24,7 +16,16 @@ Result<Success> prefixed(const char* section, Result<Success> result) {
   return Error{std::string(section) + "." + result.error().message};
 }
 
-ImuErrorModel errorModel(ImuGrade grade) {
+}  // namespace
+
+std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+ImuErrorModel imuErrorModel(ImuGrade grade) {
   switch (grade) {
     case ImuGrade::kPaperFibreOptic:
       return ImuErrorModel::paperFibreOptic();
@@ -35,8 +36,6 @@ ImuErrorModel errorModel(ImuGrade grade) {
   }
   return {};
 }
-
-}  // namespace
 
 Result<Success> validate(const SimulationScenario& s) {
   for (auto check :
@@ -79,7 +78,7 @@ void simulate(const SimulationScenario& scenario, std::uint64_t seed, Simulation
   const CabTrajectory trajectory(geometry, profile, scenario.vibration ? &vibration : nullptr,
                                  scenario.hang_m, scenario.crane.wheelbase_m);
   const ImuSynthesizer synthesizer(trajectory);
-  ImuErrorInjector injector(errorModel(scenario.imu_grade), streamSeed(seed, kImuNoise));
+  ImuErrorInjector injector(imuErrorModel(scenario.imu_grade), streamSeed(seed, kImuNoise));
 
   const auto truthAt = [&](std::int64_t t_ns) {
     const double t_s = secondsFromNanoseconds(t_ns);

@@ -25,6 +25,14 @@ void TrackFilter::predict(const EarthNavState& state, const Eigen::Vector3d& f_n
   propagateCovariance(covariance_, transition, process);
 }
 
+void TrackFilter::addAccelBiasNoise(double variance_m2ps4) {
+  covariance_.block<3, 3>(kAccelBias, kAccelBias).diagonal().array() += variance_m2ps4;
+}
+
+void TrackFilter::inflateAlongTrack(const Eigen::Vector3d& tangent_n, double variance_m2) {
+  covariance_.block<3, 3>(kPosition, kPosition) += variance_m2 * tangent_n * tangent_n.transpose();
+}
+
 void TrackFilter::feedback(EarthNavState& state, ImuCalibration& calibration) {
   // The truth is the navigation less its error: turn back by phi, take off dv and dp.
   ErrorVector navigation_error = error_;

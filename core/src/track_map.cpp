@@ -12,6 +12,15 @@ namespace {
 /// and the chord-to-arc difference on a 4 m curve over 1 m vertices stay well inside.
 constexpr double kChainageToleranceFraction = 0.01;
 constexpr double kChainageTolerance_m = 0.05;
+
+/// Columns along, left and up: left is horizontal (up x along), up is along x left.
+Eigen::Matrix3d railFrameOf(const Eigen::Vector3d& along) {
+  Eigen::Matrix3d rail;
+  rail.col(0) = along;
+  rail.col(1) = Eigen::Vector3d::UnitZ().cross(along).normalized();
+  rail.col(2) = along.cross(rail.col(1));
+  return rail;
+}
 }  // namespace
 
 Result<TrackMap> TrackMap::build(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> tags) {
@@ -84,14 +93,11 @@ TrackProjection TrackMap::project(const Geodetic& position) const {
     const Eigen::Vector3d offset = p - (a + fraction * chord);
     if (offset.norm() < best_distance) {
       best_distance = offset.norm();
-      // Offsets in the rail's frame: left is up x along, vertical is along x left.
-      const Eigen::Vector3d along = chord.normalized();
-      const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(along).normalized();
-      const Eigen::Vector3d up = along.cross(left);
+      const Eigen::Matrix3d rail = railFrameOf(chord.normalized());
       best.chainage_m = vertices_[k].chainage_m +
                         fraction * (vertices_[k + 1].chainage_m - vertices_[k].chainage_m);
-      best.cross_track_m = offset.dot(left);
-      best.vertical_m = offset.dot(up);
+      best.cross_track_m = offset.dot(rail.col(1));
+      best.vertical_m = offset.dot(rail.col(2));
     }
   }
   return best;
@@ -125,11 +131,17 @@ double TrackMap::curvature_per_m(double chainage_m) const {
   return turn / span;
 }
 
-Geodetic TrackMap::position(double chainage_m) const {
+Eigen::Matrix3d TrackMap::railFrame(double chainage_m) const {
+  return railFrameOf(tangent(chainage_m));
+}
+
+Geodetic TrackMap::position(double chainage_m, double left_m, double up_m) const {
   const std::size_t k = segmentAt(chainage_m);
   const double fraction = (chainage_m - vertices_[k].chainage_m) /
                           (vertices_[k + 1].chainage_m - vertices_[k].chainage_m);
-  return frame_.geodetic(points_enu_[k] + fraction * (points_enu_[k + 1] - points_enu_[k]));
+  const Eigen::Matrix3d rail = railFrame(chainage_m);
+  return frame_.geodetic(points_enu_[k] + fraction * (points_enu_[k + 1] - points_enu_[k]) +
+                         left_m * rail.col(1) + up_m * rail.col(2));
 }
 
 }  // namespace monorail::core

@@ -5,7 +5,9 @@ add_executable(monorail
   main.cpp
   paper_command.cpp
   compare_command.cpp
+  fuse_command.cpp
   simulate_command.cpp
+  stop_trial_command.cpp
   sins_command.cpp
   synth_command.cpp
 )

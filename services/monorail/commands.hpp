@@ -61,4 +61,27 @@ struct CompareOptions {
 };
 int runCompare(const CompareOptions& options);
 
+struct FuseOptions {
+  std::string imu_path;
+  std::string rfid_path;
+  std::string track_path;
+  std::string tags_path;
+  double init_chainage_m = 0.0;
+  double align_s = 300.0;
+  int subsamples = 2;
+  std::string out_path;
+  std::optional<std::string> events_path;  ///< fixes and tag events (CSV)
+};
+int runFuse(const FuseOptions& options);
+
+struct StopTrialOptions {
+  std::string scenario_path;
+  int runs = 50;
+  std::uint64_t seed = 1;
+  double tolerance_m = 0.1;
+  int threads = 2;
+  std::string summary_path;
+};
+int runStopTrial(const StopTrialOptions& options);
+
 }  // namespace monorail::tool

@@ -1,4 +1,4 @@
-// monorail: the offline tool. Subcommands: sins, synth, simulate, paper, compare.
+// monorail: the offline tool. Subcommands: sins, synth, simulate, paper, compare, fuse, stop-trial.
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
@@ -75,6 +75,35 @@ void addCompare(CLI::App& app, monorail::tool::CompareOptions& options) {
   compare->add_option("--truth", options.truth_path, "truth (NAV CSV)")->required();
 }
 
+void addFuse(CLI::App& app, monorail::tool::FuseOptions& options) {
+  CLI::App* fuse =
+      app.add_subcommand("fuse", "Track-constrained fusion of an IMU file with RFID tag fixes");
+  fuse->add_option("--imu", options.imu_path, "IMU increments (CSV)")->required();
+  fuse->add_option("--rfid", options.rfid_path, "RFID reads (CSV)")->required();
+  fuse->add_option("--track", options.track_path, "surveyed track (CSV)")->required();
+  fuse->add_option("--tags", options.tags_path, "surveyed tags (CSV)")->required();
+  fuse->add_option("--init-chainage", options.init_chainage_m, "where the crane stands, m")
+      ->required();
+  fuse->add_option("--align", options.align_s, "align on the first SECONDS, standing still")
+      ->required();
+  fuse->add_option("--subsamples", options.subsamples, "sub-samples per update, 1..6 (default 2)")
+      ->check(CLI::Range(1, 6));
+  fuse->add_option("--out", options.out_path, "fused solution (CSV)")->required();
+  fuse->add_option("--events", options.events_path, "tag fixes and tag events (CSV)");
+}
+
+void addStopTrial(CLI::App& app, monorail::tool::StopTrialOptions& options) {
+  CLI::App* trial = app.add_subcommand("stop-trial", "Closed-loop parking stops on the simulator");
+  trial->add_option("--scenario", options.scenario_path, "scenario file (TOML)")->required();
+  trial->add_option("--runs", options.runs, "number of stops")->check(CLI::Range(1, 100000));
+  trial->add_option("--seed", options.seed, "random seed")->required();
+  trial->add_option("--tolerance", options.tolerance_m, "stop tolerance, m (default 0.1)")
+      ->check(CLI::Range(0.001, 10.0));
+  trial->add_option("--threads", options.threads, "runs in parallel (default 2)")
+      ->check(CLI::Range(1, 64));
+  trial->add_option("--summary", options.summary_path, "summary (JSON)")->required();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,6 +119,10 @@ int main(int argc, char** argv) {
   addSimulate(app, simulate);
   addPaper(app, paper);
   addCompare(app, compare);
+  monorail::tool::FuseOptions fuse;
+  addFuse(app, fuse);
+  monorail::tool::StopTrialOptions stop_trial;
+  addStopTrial(app, stop_trial);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -100,5 +133,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("synth")) return monorail::tool::runSynth(synth);
   if (app.got_subcommand("simulate")) return monorail::tool::runSimulate(simulate);
   if (app.got_subcommand("paper")) return monorail::tool::runPaper(paper);
+  if (app.got_subcommand("fuse")) return monorail::tool::runFuse(fuse);
+  if (app.got_subcommand("stop-trial")) return monorail::tool::runStopTrial(stop_trial);
   return monorail::tool::runCompare(compare);
 }

@@ -4,11 +4,11 @@
 #include <numbers>
 #include <vector>
 
+#include "checked_imu_stream.hpp"
 #include "commands.hpp"
 #include "monorail/adapters/imu_csv.hpp"
 #include "monorail/adapters/nav_csv.hpp"
 #include "monorail/core/alignment.hpp"
-#include "monorail/core/imu_sample_checker.hpp"
 #include "monorail/core/strapdown.hpp"
 
 namespace monorail::tool {
@@ -20,28 +20,6 @@ using core::Result;
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kUnitNormTolerance = 1e-6;
-
-/// Checked samples from the IMU file: each is parsed, then judged by the sample checker.
-class CheckedImuStream {
- public:
-  explicit CheckedImuStream(adapters::ImuCsvReader reader) : reader_(std::move(reader)) {}
-
-  Result<std::optional<core::ImuSample>> next() {
-    auto sample = reader_.next();
-    if (!sample || !sample.value()) {
-      return sample;
-    }
-    if (const auto rejection = checker_.check(*sample.value())) {
-      return Error{reader_.where() + ": " + core::toString(rejection->fault) + ": " +
-                   rejection->detail};
-    }
-    return sample;
-  }
-
- private:
-  adapters::ImuCsvReader reader_;
-  core::ImuSampleChecker checker_;
-};
 
 Result<core::Success> validate(const SinsOptions& options) {
   const bool earth = options.frame == "earth";

@@ -9,6 +9,7 @@
 
 #include "monorail/core/cab_trajectory.hpp"
 #include "monorail/core/rotation.hpp"
+#include "monorail/core/track_map.hpp"
 
 namespace monorail::core {
 namespace {
@@ -36,18 +37,55 @@ TEST(ErrorModel, WithErrorAndErrorBetweenAreInverse) {
   EXPECT_NEAR((back - dx).segment<3>(kPosition).norm(), 0.0, 1e-6);
 }
 
-TEST(ErrorModel, NonHolonomicJacobianMatchesNumericalDifferentiation) {
-  const EarthNavState truth = movingState();
-  const MeasurementJacobian<2> h = nonHolonomicJacobian(truth);
+/// The rail measurements as the navigator makes them, on a surveyed curving, climbing track:
+/// chainage, cross-track and vertical offsets of the position, and the velocity across and up
+/// the rail.
+struct RailMeasurements {
+  Eigen::Vector3d offsets;   ///< chainage, cross-track, vertical
+  Eigen::Vector2d velocity;  ///< across and up
+};
+
+RailMeasurements measureOnRail(const TrackMap& map, const EarthNavState& state,
+                               const Eigen::Matrix3d& rail) {
+  const TrackProjection p = map.project(state.position);
+  return {{p.chainage_m, p.cross_track_m, p.vertical_m},
+          {state.v_n.dot(rail.col(1)), state.v_n.dot(rail.col(2))}};
+}
+
+TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements) {
+  // GIVEN a surveyed map of a 100 m radius curve on a 2 % climb, vertices every metre, and a
+  // navigation state hanging 1.5 m below the rail mid-way between two vertices
+  TrackGeometryConfig config;
+  config.initial_heading_rad = 0.7;
+  config.segments = {{50, 0, 0.01, 0, 0.02}, {150, 0.01, 0.01, 0.02, 0.02}};
+  const TrackGeometry geometry(config);
+  std::vector<TrackVertex> vertices;
+  for (double s = 0.0; s <= geometry.length_m(); s += 1.0) {
+    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
+  }
+  const TrackMap map = TrackMap::build(vertices, {}).value();
+  const double chainage = 120.5;
+  const Eigen::Matrix3d rail = map.railFrame(chainage);
+  EarthNavState truth = movingState();
+  truth.position = map.position(chainage, 0.05, -1.5);
+  truth.v_n = 2.0 * rail.col(0) + 0.01 * rail.col(1);
+  const MeasurementJacobian<1> along = alongTrackJacobian(rail.col(0));
+  const MeasurementJacobian<2> offsets = trackConstraintJacobian(rail.col(1), rail.col(2));
+  const MeasurementJacobian<2> velocity = railVelocityJacobian(rail.col(1), rail.col(2));
   for (int i = 0; i < kSize; ++i) {
-    // Central differences: truncation ~ eps^2 |v|, rounding ~ 1e-16 / eps.
-    const double eps = i < kPosition ? 1e-6 : 1e-3;
+    // WHEN each error component is laid on the state by central differences
+    const double eps = i < kVelocity ? 1e-6 : (i < kPosition ? 1e-3 : 1e-2);
     ErrorVector dx = ErrorVector::Zero();
     dx(i) = eps;
-    const Eigen::Vector2d numeric = (lateralVerticalVelocity_b(withError(truth, dx)) -
-                                     lateralVerticalVelocity_b(withError(truth, -dx))) /
-                                    (2.0 * eps);
-    EXPECT_NEAR((numeric - h.col(i)).norm(), 0.0, 1e-8) << "column " << i;
+    const RailMeasurements plus = measureOnRail(map, withError(truth, dx), rail);
+    const RailMeasurements minus = measureOnRail(map, withError(truth, -dx), rail);
+    const Eigen::Vector3d d_offsets = (plus.offsets - minus.offsets) / (2.0 * eps);
+    const Eigen::Vector2d d_velocity = (plus.velocity - minus.velocity) / (2.0 * eps);
+    // THEN the Jacobians' columns match: to 1e-4, the turn of the local level between the
+    // map's origin and the state, 100 m away (1.6e-5 rad), and rounding of the projection
+    EXPECT_NEAR(d_offsets(0), along(0, i), 1e-4) << "chainage, column " << i;
+    EXPECT_NEAR((d_offsets.tail<2>() - offsets.col(i)).norm(), 0.0, 1e-4) << "offsets, " << i;
+    EXPECT_NEAR((d_velocity - velocity.col(i)).norm(), 0.0, 1e-9) << "velocity, " << i;
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "monorail/core/track_geometry.hpp"
@@ -11,6 +12,8 @@ namespace monorail::core {
 namespace {
 
 constexpr double kSpeed_mps = 2.0;
+/// Reads fall every 5 cm; tags off that lattice, so that each pass meets them at another phase.
+constexpr double kTagSpacing_m = 50.0173;
 
 struct PassRun {
   std::vector<RfidFix> fixes;
@@ -29,7 +32,7 @@ PassRun drive(const ReaderConfig& reader_config, int extra_unknown_reads = 0) {
     vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
   TagLayoutConfig layout;
   layout.first_tag_m = 50.0;
-  layout.spacing_m = 50.0;
+  layout.spacing_m = kTagSpacing_m;
   layout.survey_sigma_m = 0.0;  // the survey is exact here: the fix's own error is measured
   const std::vector<Tag> tags = layTags(layout, 2050.0, 1);
   std::vector<SurveyedTag> surveyed;
@@ -67,22 +70,31 @@ TEST(RfidPassDetector, FixesLandOnTheTagWithAnHonestSigma) {
   const PassRun run = drive(ReaderConfig{});
   ASSERT_GT(run.fixes.size(), 30u);
   double sum = 0.0;
+  double squares = 0.0;
   double nees = 0.0;
   int peaks = 0;
   for (const RfidFix& fix : run.fixes) {
     const double error = fix.navigation_chainage_m - fix.imu_chainage_m;
     sum += error;
+    squares += error * error;
     nees += (error / fix.sigma_m) * (error / fix.sigma_m);
     if (fix.from_rssi_peak) ++peaks;
   }
   const double n = static_cast<double>(run.fixes.size());
-  // THEN the fixes are unbiased and a few centimetres good: the mean within 2 cm (the reads'
-  // 1 ms stamps lag the true time by 0.5 ms, 1 mm at 2 m/s; the rest is the RSSI noise over
-  // ~40 fixes) and the normalised squared errors average between 0.3 and 3 (their chi-square
-  // spread over 40 fixes is about 0.2 around 1; the sigma is a model, not a calibration)
-  EXPECT_NEAR(sum / n, 0.0, 0.02);
-  EXPECT_GT(nees / n, 0.3);
-  EXPECT_LT(nees / n, 3.0);
+  RecordProperty("fix_mean_m", std::to_string(sum / n));
+  RecordProperty("fix_rms_m", std::to_string(std::sqrt(squares / n)));
+  RecordProperty("fix_nees", std::to_string(nees / n));
+  std::printf("fixes: mean %.4f m, rms %.4f m, nees %.3f\n", sum / n, std::sqrt(squares / n),
+              nees / n);
+  // THEN the fixes are unbiased and two centimetres good: the mean within 1 cm (the reads'
+  // 1 ms stamps lag the true time by 0.5 ms, 1 mm at 2 m/s; the rest is the read timing and
+  // RSSI noise over ~40 fixes; measured -4 mm), the rms below 3 cm (measured 2.0 cm, where the
+  // RSSI peak alone gave 4.4 cm), and the normalised squared errors average between 0.5 and 2
+  // (their chi-square spread over 40 fixes is about 0.22 around 1; measured 1.36)
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_LT(std::sqrt(squares / n), 0.03);
+  EXPECT_GT(nees / n, 0.5);
+  EXPECT_LT(nees / n, 2.0);
   EXPECT_GT(peaks, static_cast<int>(0.8 * n));
   for (const RfidFix& fix : run.fixes) {
     EXPECT_LT(std::abs(fix.navigation_chainage_m - fix.imu_chainage_m), 0.25) << fix.epc;

@@ -63,18 +63,18 @@ double runOnce(std::uint64_t seed) {
     const Eigen::Vector3d f_n = nav.q_nb * update->increment.velocityIncrement() / 0.04;
     filter.predict(nav, f_n, 0.04);
     const ErrorVector error = errorBetween(nav, truth.truth(nav.t_ns));
-    // The rail runs east: cross-track is north, vertical is up; the body moves along x only.
+    // The rail runs east: cross-track is north, vertical is up; the crane moves along it only.
     const Eigen::Vector2d rail(error(kPosition + 1) + draw(kRailSigma_m),
                                error(kPosition + 2) + draw(kRailSigma_m));
     filter.update<2>(rail,
                      trackConstraintJacobian(Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()),
                      Eigen::Matrix2d::Identity() * kRailSigma_m * kRailSigma_m, 13.82);
     const Eigen::Vector2d across =
-        lateralVerticalVelocity_b(nav) +
+        Eigen::Vector2d(error(kVelocity + 1), error(kVelocity + 2)) +
         Eigen::Vector2d(draw(kNonHolonomicSigma_mps), draw(kNonHolonomicSigma_mps));
-    filter.update<2>(across, nonHolonomicJacobian(nav),
-                     Eigen::Matrix2d::Identity() * kNonHolonomicSigma_mps * kNonHolonomicSigma_mps,
-                     13.82);
+    filter.update<2>(
+        across, railVelocityJacobian(Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()),
+        Eigen::Matrix2d::Identity() * kNonHolonomicSigma_mps * kNonHolonomicSigma_mps, 13.82);
     if (nav.t_ns % 5'000'000'000 == 0) {
       const Eigen::Matrix<double, 1, 1> fix(error(kPosition) + draw(kFixSigma_m));
       filter.update<1>(fix, alongTrackJacobian(Eigen::Vector3d::UnitX()),

@@ -29,6 +29,8 @@ core::Result<core::Success> parseNumericRecord(std::string_view line, std::span<
                                                std::span<const char* const> names,
                                                const std::string& where);
 
+/// Whether the field is an EPC: hexadecimal digits in whole 16-bit words (96-bit: 24 digits).
+bool isEpc(std::string_view field);
 /// A field shortened for an error message.
 std::string quoteField(std::string_view field);
 

@@ -7,6 +7,7 @@
 #include <span>
 
 #include "monorail/core/earth.hpp"
+#include "monorail/core/error_model.hpp"
 #include "monorail/core/imu_calibration.hpp"
 #include "monorail/core/imu_sample.hpp"
 #include "monorail/core/result.hpp"
@@ -36,6 +37,8 @@ struct AlignmentResult {
   EarthNavState state;              ///< at the end of the window, velocity zero
   ImuCalibration estimated_biases;  ///< observable bias components found by the filter
   std::size_t samples_used = 0;     ///< the window's samples the state has integrated
+  /// The filter's error covariance at the end: what navigation starting from here inherits.
+  ErrorMatrix covariance = ErrorMatrix::Zero();
 };
 
 /// q_nb from mean specific force and body rate of a still IMU at a latitude (the TRIAD /

@@ -44,9 +44,9 @@ MeasurementJacobian<1> alongTrackJacobian(const Eigen::Vector3d& tangent_n);
 /// The rail constraint: cross-track and vertical offsets of the navigation from the rail.
 MeasurementJacobian<2> trackConstraintJacobian(const Eigen::Vector3d& left_n,
                                                const Eigen::Vector3d& up_n);
-/// No motion across the rail: the body-frame velocity's y and z.
-Eigen::Vector2d lateralVerticalVelocity_b(const EarthNavState& state);
-MeasurementJacobian<2> nonHolonomicJacobian(const EarthNavState& state);
+/// No motion across the rail: the velocity's components along its left and up.
+MeasurementJacobian<2> railVelocityJacobian(const Eigen::Vector3d& left_n,
+                                            const Eigen::Vector3d& up_n);
 /// Standing still: the velocity itself.
 MeasurementJacobian<3> zeroVelocityJacobian();
 

@@ -1,11 +1,13 @@
 #pragma once
 // From RFID reads to fixes: the reads of one tag while the antenna passes it form a burst; the
-// burst's moment of passing is found from the navigation's chainage during it, by the peak of a
-// parabola fitted to RSSI against chainage (RSSI is highest abreast of the tag) or, with too few
-// reads or no clear peak, by the middle of the first and last reads. Tags that are not in the
+// burst's moment of passing is found from the navigation's chainage during it, by the middle of
+// the first and last reads (the read zone is symmetric about the tag) weighed with the peak of
+// a parabola fitted to RSSI against chainage (RSSI is highest abreast of the tag), or by the
+// middle alone with too few reads or no clear peak. Tags that are not in the
 // survey are reported and ignored; a surveyed tag passed without a read is a missed-tag event.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -17,10 +19,11 @@
 namespace monorail::core {
 
 struct RfidPassConfig {
-  double burst_gap_s = 0.5;       ///< a burst ends when its tag has been silent this long
-  double antenna_offset_m = 0.0;  ///< antenna ahead of the IMU along the rail
-  double read_zone_m = 1.2;       ///< where a tag can answer (to judge missed tags)
-  int min_reads_for_peak = 6;     ///< fewer reads: the edges method
+  double burst_gap_s = 0.5;            ///< a burst ends when its tag has been silent this long
+  double antenna_offset_m = 0.0;       ///< antenna ahead of the IMU along the rail
+  double read_zone_m = 1.2;            ///< where a tag can answer (to judge missed tags)
+  int min_reads_for_peak = 6;          ///< fewer reads: the edges method
+  double read_miss_probability = 0.1;  ///< of the reader, per round in the zone
 };
 
 Result<Success> validate(const RfidPassConfig& config);
@@ -33,7 +36,7 @@ struct RfidFix {
   double navigation_chainage_m = 0.0;  ///< what the navigation said at t_ns
   double sigma_m = 0.0;                ///< 1 sigma of the pass timing in chainage and of the survey
   int reads = 0;
-  bool from_rssi_peak = false;  ///< else from the first and last reads
+  bool from_rssi_peak = false;  ///< the RSSI peak was weighed in, besides the edges
 };
 
 struct RfidEvent {
@@ -65,6 +68,12 @@ class RfidPassDetector {
   struct Burst {
     std::vector<Sample> samples;
   };
+  struct Estimate {
+    double chainage_m;
+    double sigma_m;
+  };
+  /// Where RSSI peaks along the burst, or nothing without a clear peak inside it.
+  static std::optional<Estimate> rssiPeak(const std::vector<Sample>& samples, double middle);
   RfidFix fixOf(const SurveyedTag& tag, const Burst& burst) const;
 
   const TrackMap& map_;

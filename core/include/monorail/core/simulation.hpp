@@ -26,6 +26,11 @@ struct SimulationScenario {
   ReaderConfig reader;
 };
 
+/// The sensor errors of an IMU grade.
+ImuErrorModel imuErrorModel(ImuGrade grade);
+/// Independent random streams from one seed (splitmix64 of seed and stream number).
+std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream);
+
 /// Every field, named as in the scenario file ("motion.cruise_speed_mps: ...").
 Result<Success> validate(const SimulationScenario& scenario);
 

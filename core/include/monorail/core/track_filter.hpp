@@ -24,6 +24,12 @@ class TrackFilter {
   /// mean specific force f_n.
   void predict(const EarthNavState& state, const Eigen::Vector3d& f_n, double dt_s);
 
+  /// Lets the accelerometer biases walk by this variance on every axis: specific-force errors
+  /// that change as the vehicle goes, such as the strapdown's own under vibration.
+  void addAccelBiasNoise(double variance_m2ps4);
+  /// Widens the position variance along a direction, when the estimate is known to be off.
+  void inflateAlongTrack(const Eigen::Vector3d& tangent_n, double variance_m2);
+
   /// One measurement: innovation = navigation's prediction - measured value = H dx + noise.
   template <int kRows>
   MeasurementRecord<kRows> update(const Eigen::Matrix<double, kRows, 1>& innovation,

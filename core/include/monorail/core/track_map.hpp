@@ -44,9 +44,15 @@ class TrackMap {
   Eigen::Vector3d tangent(double chainage_m) const;
   double grade(double chainage_m) const;
   double curvature_per_m(double chainage_m) const;
-  /// The point of the rail at a chainage.
-  Geodetic position(double chainage_m) const;
+  /// The point of the rail at a chainage, or a point offset from it across (left positive)
+  /// and perpendicular to the rail (up positive).
+  Geodetic position(double chainage_m, double left_m = 0.0, double up_m = 0.0) const;
+  /// The rail's frame at a chainage, columns along, left and up, in the local ENU frame of the
+  /// first vertex; the offsets of `project` are taken along its left and up.
+  Eigen::Matrix3d railFrame(double chainage_m) const;
 
+  double startChainage_m() const { return vertices_.front().chainage_m; }
+  double endChainage_m() const { return vertices_.back().chainage_m; }
   const std::vector<SurveyedTag>& tags() const { return tags_; }
   /// The tag with this EPC, or null for an unknown one.
   const SurveyedTag* findTag(const std::string& epc) const;

@@ -1,0 +1,234 @@
+#include "monorail/core/stop_trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "monorail/core/validation.hpp"
+
+namespace monorail::core {
+
+namespace {
+
+enum TrialStream : std::uint64_t { kVertical, kLateral, kImuNoise, kSurvey, kReader, kTarget };
+
+/// The surveyed map of a simulated track: a vertex every metre, the tags as surveyed.
+TrackMap surveyedMap(const TrackGeometry& geometry, const std::vector<Tag>& tags,
+                     double survey_sigma_m) {
+  std::vector<TrackVertex> vertices;
+  for (double s = 0.0;; s = std::min(s + 1.0, geometry.length_m())) {
+    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
+    if (s >= geometry.length_m()) break;
+  }
+  std::vector<SurveyedTag> surveyed;
+  for (const Tag& tag : tags) {
+    surveyed.push_back({tag.epc, tag.surveyed_chainage_m, std::max(survey_sigma_m, 1e-3)});
+  }
+  return std::move(TrackMap::build(std::move(vertices), std::move(surveyed))).value();
+}
+
+/// A target 10 to 150 m past a tag the crane will pass, and short of the track's end.
+StopTarget drawTarget(const StopTrialConfig& config, const std::vector<Tag>& tags, double start_m,
+                      double track_length_m, std::uint64_t seed) {
+  std::mt19937_64 engine(seed);
+  const auto uniform = [&] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
+  std::vector<const Tag*> candidates;
+  for (const Tag& tag : tags) {
+    if (tag.surveyed_chainage_m > start_m + 5.0 &&
+        tag.surveyed_chainage_m + config.max_past_tag_m < track_length_m - 10.0) {
+      candidates.push_back(&tag);
+    }
+  }
+  const Tag& tag = *candidates[std::min(candidates.size() - 1,
+                                        static_cast<std::size_t>(uniform() * candidates.size()))];
+  const double past =
+      config.min_past_tag_m + uniform() * (config.max_past_tag_m - config.min_past_tag_m);
+  return {"target", tag.surveyed_chainage_m + past, config.tolerance_m};
+}
+
+}  // namespace
+
+Result<Success> validate(const StopTrialConfig& c) {
+  if (auto scenario = validate(c.scenario); !scenario) return scenario;
+  for (auto check : {
+           requireInRange("min_past_tag_m", c.min_past_tag_m, 1.0, 10000.0),
+           requireInRange("max_past_tag_m", c.max_past_tag_m, c.min_past_tag_m, 10000.0),
+           requireInRange("tolerance_m", c.tolerance_m, 0.001, 10.0),
+       }) {
+    if (!check) return check;
+  }
+  const double length = TrackGeometry(c.scenario.track).length_m();
+  const TagLayoutConfig& tags = c.scenario.tags;
+  const double start = c.scenario.motion.start_chainage_m;
+  // Some tag ahead of the start must leave room for the farthest target before the end.
+  const double first_ahead =
+      tags.first_tag_m +
+      std::max(0.0, std::ceil((start + 5.0 - tags.first_tag_m) / tags.spacing_m)) * tags.spacing_m;
+  if (first_ahead + c.max_past_tag_m >= length - 10.0) {
+    return Error{"the track is too short: the first tag ahead of the start, at " +
+                 std::to_string(first_ahead) + " m, leaves no room for a target " +
+                 std::to_string(c.max_past_tag_m) + " m past it before the end at " +
+                 std::to_string(length) + " m"};
+  }
+  if (auto navigator = validate(c.navigator); !navigator) {
+    return Error{"navigator." + navigator.error().message};
+  }
+  if (auto advisor = validate(c.advisor); !advisor) {
+    return Error{"advisor." + advisor.error().message};
+  }
+  if (auto driver = validate(c.driver); !driver) return Error{"driver." + driver.error().message};
+  return Success{};
+}
+
+StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run) {
+  const std::uint64_t run_seed = streamSeed(seed, 1000 + static_cast<std::uint64_t>(run));
+  const SimulationScenario& scenario = config.scenario;
+  const TrackGeometry geometry(scenario.track);
+  const std::vector<Tag> tags =
+      layTags(scenario.tags, geometry.length_m(), streamSeed(run_seed, kSurvey));
+  const TrackMap map = surveyedMap(geometry, tags, scenario.tags.survey_sigma_m);
+  const double start_m = scenario.motion.start_chainage_m;
+  const StopTarget target =
+      drawTarget(config, tags, start_m, geometry.length_m(), streamSeed(run_seed, kTarget));
+
+  const double irregular_length = geometry.length_m() + 10.0;
+  const TrackIrregularity vertical(scenario.vertical, irregular_length,
+                                   streamSeed(run_seed, kVertical));
+  const TrackIrregularity lateral(scenario.lateral, irregular_length,
+                                  streamSeed(run_seed, kLateral));
+  DriverModel driver(config.driver, start_m);
+  driver.advanceTo(0.01);
+  CabVibration vibration(scenario.crane, vertical, lateral, driver, 0.005);
+  const CabTrajectory trajectory(geometry, driver, scenario.vibration ? &vibration : nullptr,
+                                 scenario.hang_m, scenario.crane.wheelbase_m);
+  const ImuSynthesizer synthesizer(trajectory);
+  ImuErrorInjector imu(imuErrorModel(scenario.imu_grade), streamSeed(run_seed, kImuNoise));
+  RfidReaderModel reader(scenario.reader, tags, streamSeed(run_seed, kReader));
+
+  TrackNavigatorConfig navigator_config = config.navigator;
+  navigator_config.init_chainage_m = start_m;
+  navigator_config.align_s = scenario.motion.start_dwell_s;
+  navigator_config.hang_m = scenario.hang_m;
+  TrackNavigator navigator(map, navigator_config);
+  StopAdvisor advisor(map, config.advisor);
+  advisor.setTarget(target);
+
+  StopRunResult result;
+  result.target_m = target.chainage_m;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.imu_rate_hz));
+  const auto round_ns = static_cast<std::int64_t>(std::llround(1e9 * reader.roundPeriod_s()));
+  std::int64_t next_round_ns = 0;
+  std::vector<RfidRead> reads;
+  std::set<std::string> read_tags;
+  std::set<std::string> missed_reported;
+  double at_rest_since_s = -1.0;  ///< negative while the crane moves
+  const double end_s = scenario.motion.start_dwell_s + config.max_drive_s;
+  for (std::int64_t k = 1;; ++k) {
+    const std::int64_t t_ns = k * period_ns;
+    const double t_s = secondsFromNanoseconds(t_ns);
+    // The crane drives on to just past this sample; commands act only after the delay.
+    driver.advanceTo(t_s + 2e-3);
+    vibration.extendTo(t_s + 1e-3);
+    for (; next_round_ns < t_ns; next_round_ns += round_ns) {
+      reads.clear();
+      reader.round(next_round_ns, trajectory.chainage_m(secondsFromNanoseconds(next_round_ns)),
+                   reads);
+      for (const RfidRead& read : reads) {
+        read_tags.insert(read.epc);
+        navigator.addRead(read);
+      }
+    }
+    const ImuSample exact = synthesizer.sample(t_ns - period_ns, t_ns);
+    const auto fused = navigator.addImu(imu.apply(exact, secondsFromNanoseconds(period_ns)));
+    if (!fused) break;  // an alignment that failed: the run ends where it stands
+    for (const RfidEvent& event : navigator.takeRfidEvents()) {
+      if (event.kind == RfidEvent::Kind::kMissedTag) missed_reported.insert(event.epc);
+    }
+    for (const FixRecord& fix : navigator.takeFixRecords()) {
+      ++(fix.record.accepted ? result.fixes_accepted : result.fixes_rejected);
+    }
+    if (!fused.value()) continue;
+    const FusedState& state = *fused.value();
+    const StopAdvisory advisory = advisor.advise(state);
+    driver.command(t_s, advisory.advised_speed_mps);
+    result.final_phase = advisory.phase;
+
+    const double truth_m = driver.chainage(t_s).value;
+    const double error = state.chainage_m - truth_m;
+    result.along_track_errors_m.push_back(error);
+    result.nees_sum += (error / state.sigma_chainage_m) * (error / state.sigma_chainage_m);
+    if (advisory.in_tolerance) {
+      result.claimed_in_tolerance = true;
+      if (std::abs(truth_m - target.chainage_m) > target.tolerance_m) result.false_claim = true;
+    }
+    const bool at_rest = driver.chainage(t_s).first == 0.0 && t_s > navigator_config.align_s + 1.0;
+    if (!at_rest) {
+      at_rest_since_s = -1.0;
+    } else if (at_rest_since_s < 0.0) {
+      at_rest_since_s = t_s;
+    }
+    const bool settled = at_rest_since_s >= 0.0 && t_s - at_rest_since_s >= config.settle_s &&
+                         advisory.advised_speed_mps == 0.0;
+    if (settled || t_s > end_s) break;
+  }
+  const double final_m = driver.chainage(driver.drivenUntil_s()).value;
+  result.final_chainage_m = final_m;
+  result.stop_error_m = final_m - target.chainage_m;
+  // Tags the antenna went past without a single read.
+  const double antenna_end = final_m + scenario.reader.antenna_offset_m;
+  for (const Tag& tag : tags) {
+    const bool passed = tag.true_chainage_m > start_m + scenario.reader.antenna_offset_m &&
+                        tag.true_chainage_m + 0.5 * scenario.reader.read_zone_m < antenna_end;
+    if (passed && read_tags.count(tag.epc) == 0) {
+      ++result.missed_tags_total;
+      if (missed_reported.count(tag.epc) != 0) ++result.missed_tags_detected;
+    }
+  }
+  return result;
+}
+
+double absoluteQuantile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  for (double& v : values) v = std::abs(v);
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(values.size())));
+  return values[std::clamp<std::size_t>(rank, 1, values.size()) - 1];
+}
+
+StopTrialSummary runStopTrial(const StopTrialConfig& config, std::uint64_t seed, int runs,
+                              int threads) {
+  std::vector<StopRunResult> results(static_cast<std::size_t>(runs));
+  std::vector<std::thread> workers;
+  for (int w = 0; w < std::max(threads, 1); ++w) {
+    workers.emplace_back([&, w] {
+      for (int run = w; run < runs; run += std::max(threads, 1)) {
+        results[static_cast<std::size_t>(run)] = runStop(config, seed, run);
+      }
+    });
+  }
+  for (std::thread& worker : workers) worker.join();
+
+  StopTrialSummary summary;
+  std::vector<double> along;
+  double nees = 0.0;
+  for (const StopRunResult& r : results) {
+    summary.stop_errors_m.push_back(r.stop_error_m);
+    along.insert(along.end(), r.along_track_errors_m.begin(), r.along_track_errors_m.end());
+    nees += r.nees_sum;
+    summary.false_in_tolerance_claims += r.false_claim ? 1 : 0;
+    summary.held_in_tolerance += r.claimed_in_tolerance ? 1 : 0;
+    summary.missed_tags_detected += r.missed_tags_detected;
+    summary.missed_tags_total += r.missed_tags_total;
+    summary.fixes_accepted += r.fixes_accepted;
+    summary.fixes_rejected += r.fixes_rejected;
+  }
+  summary.stop_error_p95_m = absoluteQuantile(summary.stop_errors_m, 0.95);
+  summary.along_track_error_p95_m = absoluteQuantile(along, 0.95);
+  summary.nees_mean = along.empty() ? 0.0 : nees / static_cast<double>(along.size());
+  return summary;
+}
+
+}  // namespace monorail::core

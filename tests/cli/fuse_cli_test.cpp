@@ -1,0 +1,91 @@
+// `monorail fuse` and `monorail stop-trial` as a user runs them.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "../adapters/test_files.hpp"
+#include "tool_runner.hpp"
+
+namespace monorail {
+namespace {
+
+const std::string kShortRun = R"([[track.segments]]
+length_m = 200.0
+[motion]
+start_dwell_s = 30.0
+cruise_distance_m = 80.0
+end_dwell_s = 2.0
+[tags]
+first_tag_m = 40.0
+spacing_m = 30.0
+)";
+
+std::string fuseArguments(const std::string& in, const std::string& out) {
+  return "fuse --imu " + in + "/imu.csv --rfid " + in + "/rfid.csv --track " + in +
+         "/track.csv --tags " + in + "/tags.csv --init-chainage 10 --align 30 --out " + out;
+}
+
+/// Simulates the short run into dir/sim.
+bool simulateShortRun(const testing::ScratchDirectory& dir) {
+  const auto scenario = dir.file("short.toml", kShortRun);
+  return runTool("simulate --scenario " + scenario + " --seed 3 --out-dir " + dir.path("sim"))
+             .exit_code == 0;
+}
+
+TEST(FuseCli, FusesASimulatedRunAndReportsItsFixes) {
+  testing::ScratchDirectory dir;
+  ASSERT_TRUE(simulateShortRun(dir));
+  const ToolRun run = runTool(fuseArguments(dir.path("sim"), dir.path("fused.csv")) + " --events " +
+                              dir.path("events.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("accepted"), std::string::npos);
+  const std::string fused = readFile(dir.path("fused.csv"));
+  EXPECT_EQ(fused.rfind("t,chainage_m,speed_mps,sigma_chainage_m,lat_deg,lon_deg,h_m\n", 0), 0u);
+  EXPECT_GT(std::count(fused.begin(), fused.end(), '\n'), 1000);
+  EXPECT_NE(readFile(dir.path("events.csv")).find("fix-accepted"), std::string::npos);
+}
+
+TEST(FuseCli, BadInputExitsWithTwoAndNamesFileAndLine) {
+  testing::ScratchDirectory dir;
+  ASSERT_TRUE(simulateShortRun(dir));
+  const std::string sim = dir.path("sim");
+  // A read with NaN RSSI on line 3 of the reads.
+  std::string reads = readFile(sim + "/rfid.csv");
+  const auto second_line = reads.find('\n', reads.find('\n') + 1) + 1;
+  reads.replace(
+      reads.find_last_of(',', reads.find('\n', second_line)) + 1,
+      reads.find('\n', second_line) - reads.find_last_of(',', reads.find('\n', second_line)) - 1,
+      "nan");
+  dir.file("sim/rfid.csv", reads);
+  ToolRun run = runTool(fuseArguments(sim, dir.path("fused.csv")));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("rfid.csv:3: column 5 (rssi_dbm)"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::ifstream(dir.path("fused.csv")).good()) << "a half-written file is removed";
+  // A start off the track.
+  run = runTool(fuseArguments(sim, dir.path("fused.csv")) + " --init-chainage 5000");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--init-chainage"), std::string::npos) << run.output;
+}
+
+TEST(StopTrialCli, WritesTheSummaryWithEveryKey) {
+  testing::ScratchDirectory dir;
+  const auto scenario = dir.file("trial.toml", R"([[track.segments]]
+length_m = 400.0
+[motion]
+start_dwell_s = 60.0
+)");
+  const ToolRun run = runTool("stop-trial --scenario " + scenario +
+                              " --runs 2 --seed 4 --summary " + dir.path("summary.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string summary = readFile(dir.path("summary.json"));
+  for (const char* key :
+       {"\"runs\": 2", "\"stop_error_m\": [", "\"stop_error_p95_m\"", "\"along_track_error_p95_m\"",
+        "\"nees_mean\"", "\"false_in_tolerance_claims\"", "\"missed_tags_detected\"",
+        "\"missed_tags_total\""}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+}
+
+}  // namespace
+}  // namespace monorail
