@@ -10,6 +10,7 @@ add_library(monorail_core
   src/imu_calibration.cpp
   src/imu_error_model.cpp
   src/imu_sample_checker.cpp
+  src/interpolated_compensation.cpp
   src/paper_case.cpp
   src/rfid_model.cpp
   src/rfid_pass.cpp

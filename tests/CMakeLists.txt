@@ -10,6 +10,7 @@ add_executable(core_tests
   core/earth_test.cpp
   core/error_model_test.cpp
   core/imu_sample_checker_test.cpp
+  core/interpolated_compensation_test.cpp
   core/rfid_model_test.cpp
   core/rfid_pass_test.cpp
   core/rotation_test.cpp

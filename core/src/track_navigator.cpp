@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <utility>
 
 #include "monorail/core/validation.hpp"
@@ -30,6 +31,7 @@ Result<Success> validate(const TrackNavigatorConfig& c) {
            requireInRange("init_chainage_sigma_m", c.init_chainage_sigma_m, 1e-4, 100.0),
            requireInRange("align_s", c.align_s, 1.0, 3600.0),
            requireInRange("subsamples", c.subsamples, 1.0, kMaxSubsamples),
+           requireInRange("lookahead", c.lookahead, 1.0, kMaxLookahead),
            requireInRange("hang_m", c.hang_m, 0.0, 5.0),
            requireInRange("gyro_noise_radps", c.gyro_noise_radps, 1e-12, 1.0),
            requireInRange("accel_noise_mps2", c.accel_noise_mps2, 1e-9, 10.0),
@@ -103,8 +105,6 @@ Result<Success> TrackNavigator::finishAlignment() {
   alignment.gyro_bias_sigma_radps = config_.gyro_bias_sigma_radps;
   alignment.accel_bias_sigma_mps2 = config_.accel_bias_sigma_mps2;
   const Result<AlignmentResult> aligned = alignStationary(alignment_window_, alignment);
-  alignment_window_.clear();
-  alignment_window_.shrink_to_fit();
   if (!aligned) return Error{"alignment: " + aligned.error().message};
   const AlignmentResult& result = aligned.value();
 
@@ -125,10 +125,32 @@ Result<Success> TrackNavigator::finishAlignment() {
   noise.accel_bias_walk = 0.0;
   filter_.emplace(p0, noise);
   calibration_ = result.estimated_biases;
-  strapdown_.emplace(config_.subsamples, result.state, calibration_);
   last_update_ns_ = last_constraint_ns_ = result.state.t_ns;
   latest_ = fusedState(result.state, true);
+  startStrapdown(result);
   return Success{};
+}
+
+void TrackNavigator::startStrapdown(const AlignmentResult& aligned) {
+  const std::span<const ImuSample> used(alignment_window_.data(), aligned.samples_used);
+  if (config_.compensation == TrackNavigatorConfig::Compensation::kInterpolated) {
+    // The end of the window is the interpolation's context for the first samples after it.
+    strapdown_.emplace(InterpolatedCompensation{config_.lookahead}, aligned.state, calibration_);
+    const std::size_t context = std::min<std::size_t>(used.size(), config_.lookahead);
+    for (const ImuSample& sample : used.last(context)) {
+      strapdown_->addHistory(sample, secondsFromNanoseconds(sample_period_ns_));
+    }
+  } else {
+    strapdown_.emplace(config_.subsamples, aligned.state, calibration_);
+  }
+  // Samples of the window the alignment's updates left over (fewer than N) come next.
+  const std::vector<ImuSample> rest(alignment_window_.begin() + aligned.samples_used,
+                                    alignment_window_.end());
+  alignment_window_.clear();
+  alignment_window_.shrink_to_fit();
+  for (const ImuSample& sample : rest) {
+    if (const auto update = strapdown_->push(sample)) navigate(*update);
+  }
 }
 
 void TrackNavigator::navigate(const Strapdown<EarthFrame>::Update& update) {

@@ -68,7 +68,8 @@ struct FuseOptions {
   std::string tags_path;
   double init_chainage_m = 0.0;
   double align_s = 300.0;
-  int subsamples = 2;
+  std::string compensation = "paper";  ///< or "interpolated"
+  int subsamples = 2;                  ///< of the paper's algorithm
   std::string out_path;
   std::optional<std::string> events_path;  ///< fixes and tag events (CSV)
 };

@@ -156,6 +156,9 @@ Result<FuseCounts> run(const FuseOptions& options) {
   config.init_chainage_m = options.init_chainage_m;
   config.align_s = options.align_s;
   config.subsamples = options.subsamples;
+  config.compensation = options.compensation == "paper"
+                            ? core::TrackNavigatorConfig::Compensation::kPaper
+                            : core::TrackNavigatorConfig::Compensation::kInterpolated;
   const double start = map.value().startChainage_m();
   const double end = map.value().endChainage_m();
   if (!(options.init_chainage_m >= start && options.init_chainage_m <= end)) {

@@ -86,7 +86,11 @@ void addFuse(CLI::App& app, monorail::tool::FuseOptions& options) {
       ->required();
   fuse->add_option("--align", options.align_s, "align on the first SECONDS, standing still")
       ->required();
-  fuse->add_option("--subsamples", options.subsamples, "sub-samples per update, 1..6 (default 2)")
+  fuse->add_option("--compensation", options.compensation,
+                   "coning and sculling: paper (default) or interpolated")
+      ->check(CLI::IsMember({"interpolated", "paper"}));
+  fuse->add_option("--subsamples", options.subsamples,
+                   "sub-samples per update of the paper's algorithm, 1..6 (default 2)")
       ->check(CLI::Range(1, 6));
   fuse->add_option("--out", options.out_path, "fused solution (CSV)")->required();
   fuse->add_option("--events", options.events_path, "tag fixes and tag events (CSV)");

@@ -11,6 +11,7 @@
 #include "monorail/core/earth.hpp"
 #include "monorail/core/imu_calibration.hpp"
 #include "monorail/core/imu_sample.hpp"
+#include "monorail/core/interpolated_compensation.hpp"
 
 namespace monorail::core {
 
@@ -58,9 +59,15 @@ struct InertialFrame {
   }
 };
 
+/// Selects the interpolated compensation (interpolated_compensation.hpp): an update every
+/// sample, `lookahead` samples late.
+struct InterpolatedCompensation {
+  int lookahead = 3;
+};
+
 /// Gathers sub-samples, removes calibration terms, compensates coning and sculling and updates
-/// the state every N samples. Samples must already be checked (ImuSampleChecker): finite and
-/// with increasing time.
+/// the state every N samples, or with the interpolated compensation every sample. Samples must
+/// already be checked (ImuSampleChecker): finite and with increasing time.
 template <typename Frame>
 class Strapdown {
  public:
@@ -76,6 +83,19 @@ class Strapdown {
         state_(initial),
         corrector_(calibration),
         last_sample_end_ns_(initial.t_ns) {}
+  /// `initial.t_ns` is the end of the last history sample, or the start of the first sample.
+  Strapdown(InterpolatedCompensation method, const State& initial,
+            const ImuCalibration& calibration = {})
+      : subsamples_(1),
+        state_(initial),
+        corrector_(calibration),
+        last_sample_end_ns_(initial.t_ns),
+        interpolator_(std::in_place, method.lookahead) {}
+
+  /// With the interpolated compensation: a sample before the initial state, context only.
+  void addHistory(const ImuSample& sample, double dt_s) {
+    if (interpolator_) interpolator_->addHistory(corrector_.correct(sample, dt_s));
+  }
 
   const State& state() const { return state_; }
   /// Replaces the state, e.g. after a filter's closed-loop correction. Pending sub-samples
@@ -88,6 +108,7 @@ class Strapdown {
     const double dt_s = secondsFromNanoseconds(sample.t_ns - last_sample_end_ns_);
     last_sample_end_ns_ = sample.t_ns;
     const ImuSample corrected = corrector_.correct(sample, dt_s);
+    if (interpolator_) return pushInterpolated(corrected);
     dtheta_[static_cast<std::size_t>(pending_)] = corrected.dtheta_b;
     dv_[static_cast<std::size_t>(pending_)] = corrected.dv_b;
     if (++pending_ < subsamples_) {
@@ -103,6 +124,15 @@ class Strapdown {
   }
 
  private:
+  std::optional<Update> pushInterpolated(const ImuSample& corrected) {
+    std::optional<Update> last;
+    for (const auto& compensated : interpolator_->push(corrected)) {
+      state_ = Frame::propagate(state_, compensated.increment, compensated.t_end_ns);
+      last = Update{state_, compensated.increment};
+    }
+    return last;
+  }
+
   int subsamples_;
   State state_;
   ImuCorrector corrector_;
@@ -110,6 +140,7 @@ class Strapdown {
   int pending_ = 0;
   std::array<Eigen::Vector3d, kMaxSubsamples> dtheta_{};
   std::array<Eigen::Vector3d, kMaxSubsamples> dv_{};
+  std::optional<InterpolatingCompensator> interpolator_;
 };
 
 }  // namespace monorail::core

@@ -25,8 +25,18 @@ struct TrackNavigatorConfig {
   double init_chainage_m = 0.0;        ///< where the crane stands at the start
   double init_chainage_sigma_m = 0.5;  ///< how well that is known (an RFID-era metre, or better)
   double align_s = 300.0;              ///< standing alignment at the start
-  /// Sub-samples per update. Two at 100 Hz: under the crane's vibration it was measured to
-  /// leave the strapdown the least error (README, "sub-samples under vibration").
+  enum class Compensation {
+    kPaper,  ///< the paper's N-sub-sample algorithm
+    /// From neighbouring samples (interpolated_compensation.hpp), an update every sample. Free
+    /// inertial under the crane's vibration at 100 Hz it drifts 4 mm in 200 s with a perfect
+    /// IMU, against 0.4 m for the paper's two-sample algorithm; fused, it was measured no
+    /// better (README, "fusion"), so it is not the default yet.
+    kInterpolated,
+  };
+  Compensation compensation = Compensation::kPaper;
+  int lookahead = 4;  ///< samples on either side, with the interpolated compensation
+  /// Sub-samples per update of the paper's algorithm, and of the alignment. Two at 100 Hz:
+  /// of N = 1, 2 and 4 it leaves the least error under the crane's vibration.
   int subsamples = 2;
   double hang_m = 1.5;  ///< rail centre line down to the IMU, perpendicular to the rail
 
@@ -115,6 +125,7 @@ class TrackNavigator {
     double along_track_m;  ///< sum of the along-track corrections fed back until t_ns
   };
   Result<Success> finishAlignment();
+  void startStrapdown(const AlignmentResult& aligned);
   void navigate(const Strapdown<EarthFrame>::Update& update);
   bool standingStill(double speed_mps) const;
   void applyRailConstraints(const EarthNavState& state, double chainage_m);
