@@ -156,7 +156,9 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
     driver.command(t_s, advisory.advised_speed_mps);
     result.final_phase = advisory.phase;
 
-    const double truth_m = driver.chainage(t_s).value;
+    // The truth when the fused state holds: with the interpolated compensation it is a few
+    // samples older than the last sample.
+    const double truth_m = driver.chainage(secondsFromNanoseconds(state.t_ns)).value;
     const double error = state.chainage_m - truth_m;
     result.along_track_errors_m.push_back(error);
     result.nees_sum += (error / state.sigma_chainage_m) * (error / state.sigma_chainage_m);

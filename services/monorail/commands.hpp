@@ -68,8 +68,8 @@ struct FuseOptions {
   std::string tags_path;
   double init_chainage_m = 0.0;
   double align_s = 300.0;
-  std::string compensation = "paper";  ///< or "interpolated"
-  int subsamples = 2;                  ///< of the paper's algorithm
+  std::string compensation = "interpolated";  ///< or "paper"
+  int subsamples = 2;                         ///< of the paper's algorithm
   std::string out_path;
   std::optional<std::string> events_path;  ///< fixes and tag events (CSV)
 };
@@ -80,6 +80,7 @@ struct StopTrialOptions {
   int runs = 50;
   std::uint64_t seed = 1;
   double tolerance_m = 0.1;
+  std::string compensation = "interpolated";  ///< or "paper"
   int threads = 2;
   std::string summary_path;
 };

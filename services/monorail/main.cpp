@@ -87,7 +87,7 @@ void addFuse(CLI::App& app, monorail::tool::FuseOptions& options) {
   fuse->add_option("--align", options.align_s, "align on the first SECONDS, standing still")
       ->required();
   fuse->add_option("--compensation", options.compensation,
-                   "coning and sculling: paper (default) or interpolated")
+                   "coning and sculling: interpolated (default) or paper")
       ->check(CLI::IsMember({"interpolated", "paper"}));
   fuse->add_option("--subsamples", options.subsamples,
                    "sub-samples per update of the paper's algorithm, 1..6 (default 2)")
@@ -103,6 +103,10 @@ void addStopTrial(CLI::App& app, monorail::tool::StopTrialOptions& options) {
   trial->add_option("--seed", options.seed, "random seed")->required();
   trial->add_option("--tolerance", options.tolerance_m, "stop tolerance, m (default 0.1)")
       ->check(CLI::Range(0.001, 10.0));
+  trial
+      ->add_option("--compensation", options.compensation,
+                   "coning and sculling: interpolated (default) or paper")
+      ->check(CLI::IsMember({"interpolated", "paper"}));
   trial->add_option("--threads", options.threads, "runs in parallel (default 2)")
       ->check(CLI::Range(1, 64));
   trial->add_option("--summary", options.summary_path, "summary (JSON)")->required();

@@ -54,6 +54,9 @@ core::Result<core::StopTrialSummary> run(const StopTrialOptions& options) {
   core::StopTrialConfig config;
   config.scenario = scenario.value();
   config.tolerance_m = options.tolerance_m;
+  config.navigator.compensation = options.compensation == "interpolated"
+                                      ? core::TrackNavigatorConfig::Compensation::kInterpolated
+                                      : core::TrackNavigatorConfig::Compensation::kPaper;
   if (auto valid = core::validate(config); !valid) {
     return core::Error{options.scenario_path + ": " + valid.error().message};
   }

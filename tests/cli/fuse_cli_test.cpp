@@ -44,13 +44,14 @@ TEST(FuseCli, FusesASimulatedRunAndReportsItsFixes) {
   EXPECT_EQ(fused.rfind("t,chainage_m,speed_mps,sigma_chainage_m,lat_deg,lon_deg,h_m\n", 0), 0u);
   EXPECT_GT(std::count(fused.begin(), fused.end(), '\n'), 1000);
   EXPECT_NE(readFile(dir.path("events.csv")).find("fix-accepted"), std::string::npos);
-  // The interpolated compensation: an update every sample.
-  const ToolRun interpolated = runTool(fuseArguments(dir.path("sim"), dir.path("fused2.csv")) +
-                                       " --compensation interpolated");
-  ASSERT_EQ(interpolated.exit_code, 0) << interpolated.output;
-  const std::string every_sample = readFile(dir.path("fused2.csv"));
-  EXPECT_GT(std::count(every_sample.begin(), every_sample.end(), '\n'),
-            std::count(fused.begin(), fused.end(), '\n') * 19 / 10);
+  // The paper's two-sample algorithm: an update every other sample, where the default
+  // interpolated compensation updates at every one.
+  const ToolRun paper = runTool(fuseArguments(dir.path("sim"), dir.path("fused2.csv")) +
+                                " --compensation paper --subsamples 2");
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  const std::string every_other = readFile(dir.path("fused2.csv"));
+  EXPECT_LT(std::count(every_other.begin(), every_other.end(), '\n'),
+            std::count(fused.begin(), fused.end(), '\n') * 11 / 20);
 }
 
 TEST(FuseCli, BadInputExitsWithTwoAndNamesFileAndLine) {

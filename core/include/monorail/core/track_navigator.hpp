@@ -26,14 +26,14 @@ struct TrackNavigatorConfig {
   double init_chainage_sigma_m = 0.5;  ///< how well that is known (an RFID-era metre, or better)
   double align_s = 300.0;              ///< standing alignment at the start
   enum class Compensation {
-    kPaper,  ///< the paper's N-sub-sample algorithm
     /// From neighbouring samples (interpolated_compensation.hpp), an update every sample. Free
     /// inertial under the crane's vibration at 100 Hz it drifts 4 mm in 200 s with a perfect
-    /// IMU, against 0.4 m for the paper's two-sample algorithm; fused, it was measured no
-    /// better (README, "fusion"), so it is not the default yet.
+    /// IMU, against 0.4 m for the paper's two-sample algorithm; in the stop trial it measured
+    /// better than the paper's on every figure (README, "fusion").
     kInterpolated,
+    kPaper,  ///< the paper's N-sub-sample algorithm
   };
-  Compensation compensation = Compensation::kPaper;
+  Compensation compensation = Compensation::kInterpolated;
   int lookahead = 4;  ///< samples on either side, with the interpolated compensation
   /// Sub-samples per update of the paper's algorithm, and of the alignment. Two at 100 Hz:
   /// of N = 1, 2 and 4 it leaves the least error under the crane's vibration.
