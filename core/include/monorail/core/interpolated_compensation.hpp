@@ -13,7 +13,6 @@
 // 8-point Gauss-Legendre quadrature. Each sample is one update, m samples late.
 #include <Eigen/Core>
 #include <deque>
-#include <optional>
 #include <vector>
 
 #include "monorail/core/coning_sculling.hpp"

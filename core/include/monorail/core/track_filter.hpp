@@ -43,7 +43,6 @@ class TrackFilter {
   void feedback(EarthNavState& state, ImuCalibration& calibration);
 
   const ErrorMatrix& covariance() const { return covariance_; }
-  const ErrorVector& estimate() const { return error_; }
 
  private:
   ErrorVector error_ = ErrorVector::Zero();
