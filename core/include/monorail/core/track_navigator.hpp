@@ -45,9 +45,10 @@ struct TrackNavigatorConfig {
   double accel_noise_mps2 = 2.9e-4;       ///< white specific-force noise per sample, 1 sigma
   double gyro_bias_sigma_radps = 4.8e-8;  ///< turn-on bias, 1 sigma (0.01 deg/h)
   double accel_bias_sigma_mps2 = 2.9e-4;  ///< turn-on bias, 1 sigma (30 micro-g)
-  /// What the strapdown itself adds under vibration: the sculling and coning residual the
-  /// algorithm leaves rectifies into a slowly changing specific-force error, modelled as a
-  /// random walk of the accelerometer biases per metre travelled, (m/s^2)^2/m.
+  /// What the model has no state for (the compensation's residual under vibration, the rail
+  /// constraints' noise correlated over seconds) shows as a slowly changing specific-force
+  /// error: a random walk of the accelerometer biases per metre travelled, (m/s^2)^2/m. With
+  /// this value the stop trial's NEES is 0.61: the sigma is pessimistic.
   double vibration_bias_walk = 2e-11;
 
   // The rail's constraints. The cab sways and heaves on its suspension and the rail lies off
