@@ -25,6 +25,15 @@ std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
+std::vector<TrackVertex> surveyTrack(const TrackGeometry& geometry) {
+  std::vector<TrackVertex> vertices;
+  for (double s = 0.0;; s = std::min(s + 1.0, geometry.length_m())) {
+    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
+    if (s >= geometry.length_m()) break;
+  }
+  return vertices;
+}
+
 ImuErrorModel imuErrorModel(ImuGrade grade) {
   switch (grade) {
     case ImuGrade::kPaperFibreOptic:
@@ -59,9 +68,8 @@ Result<Success> validate(const SimulationScenario& s) {
 
 void simulate(const SimulationScenario& scenario, std::uint64_t seed, SimulationSink& sink) {
   const TrackGeometry geometry(scenario.track);
-  for (double s = 0.0;; s = std::min(s + 1.0, geometry.length_m())) {
-    sink.trackVertex(s, geometry.geodetic(geometry.position_a(s)));
-    if (s >= geometry.length_m()) break;
+  for (const TrackVertex& vertex : surveyTrack(geometry)) {
+    sink.trackVertex(vertex.chainage_m, vertex.position);
   }
   const std::vector<Tag> tags =
       layTags(scenario.tags, geometry.length_m(), streamSeed(seed, kSurvey));

@@ -18,16 +18,11 @@ enum TrialStream : std::uint64_t { kVertical, kLateral, kImuNoise, kSurvey, kRea
 /// The surveyed map of a simulated track: a vertex every metre, the tags as surveyed.
 TrackMap surveyedMap(const TrackGeometry& geometry, const std::vector<Tag>& tags,
                      double survey_sigma_m) {
-  std::vector<TrackVertex> vertices;
-  for (double s = 0.0;; s = std::min(s + 1.0, geometry.length_m())) {
-    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
-    if (s >= geometry.length_m()) break;
-  }
   std::vector<SurveyedTag> surveyed;
   for (const Tag& tag : tags) {
     surveyed.push_back({tag.epc, tag.surveyed_chainage_m, std::max(survey_sigma_m, 1e-3)});
   }
-  return std::move(TrackMap::build(std::move(vertices), std::move(surveyed))).value();
+  return std::move(TrackMap::build(surveyTrack(geometry), std::move(surveyed))).value();
 }
 
 /// A target 10 to 150 m past a tag the crane will pass, and short of the track's end.

@@ -161,7 +161,8 @@ void TrackNavigator::navigate(const Strapdown<EarthFrame>::Update& update) {
   filter_->predict(state, f_n, dt_s);
   filter_->addAccelBiasNoise(config_.vibration_bias_walk * std::abs(latest_.speed_mps) * dt_s);
 
-  const double chainage = map_.project(state.position).chainage_m;
+  const TrackProjection projection = map_.project(state.position);
+  const double chainage = projection.chainage_m;
   const double speed = state.v_n.dot(map_.tangent(chainage));
   const bool still = standingStill(speed);
   if (still) {
@@ -172,7 +173,7 @@ void TrackNavigator::navigate(const Strapdown<EarthFrame>::Update& update) {
   if (secondsFromNanoseconds(state.t_ns - last_constraint_ns_) >=
       config_.constraint_interval_s - 1e-9) {
     last_constraint_ns_ = state.t_ns;
-    applyRailConstraints(state, chainage);
+    applyRailConstraints(state, projection);
   }
   passes_.advance(state.t_ns, chainage);
   for (const RfidFix& fix : passes_.takeFixes()) applyFix(fix, state);
@@ -217,9 +218,9 @@ bool TrackNavigator::standingStill(double speed_mps) const {
   return 0.5 * (ratio_w + ratio_f) < config_.still_threshold;
 }
 
-void TrackNavigator::applyRailConstraints(const EarthNavState& state, double chainage_m) {
-  const TrackProjection projection = map_.project(state.position);
-  const Eigen::Matrix3d rail = map_.railFrame(chainage_m);
+void TrackNavigator::applyRailConstraints(const EarthNavState& state,
+                                          const TrackProjection& projection) {
+  const Eigen::Matrix3d rail = map_.railFrame(projection.chainage_m);
   const Eigen::Vector2d offsets(projection.cross_track_m, projection.vertical_m + config_.hang_m);
   const Eigen::Matrix2d offset_noise =
       Eigen::Vector2d(config_.cross_track_sigma_m * config_.cross_track_sigma_m,

@@ -95,5 +95,23 @@ start_dwell_s = 60.0
   }
 }
 
+TEST(StopTrialCli, BadInputExitsWithTwoAndSaysWhat) {
+  testing::ScratchDirectory dir;
+  // A track too short for a target 150 m past the first tag ahead.
+  const auto short_track = dir.file("short.toml", "[motion]\ncruise_distance_m = 20.0\n");
+  ToolRun run = runTool("stop-trial --scenario " + short_track + " --runs 1 --seed 1 --summary " +
+                        dir.path("summary.json"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("the track is too short"), std::string::npos) << run.output;
+  const auto scenario = dir.file("trial.toml", "[[track.segments]]\nlength_m = 400.0\n");
+  run = runTool("stop-trial --scenario " + scenario + " --runs 1 --seed 1 --summary " +
+                dir.path("no/such/folder/summary.json"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("cannot write the summary"), std::string::npos) << run.output;
+  run = runTool("stop-trial --scenario " + scenario + " --runs 0 --seed 1 --summary " +
+                dir.path("summary.json"));
+  EXPECT_EQ(run.exit_code, 2);
+}
+
 }  // namespace
 }  // namespace monorail

@@ -9,6 +9,7 @@
 
 #include "monorail/core/cab_trajectory.hpp"
 #include "monorail/core/rotation.hpp"
+#include "monorail/core/simulation.hpp"
 #include "monorail/core/track_map.hpp"
 
 namespace monorail::core {
@@ -59,11 +60,7 @@ TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements
   config.initial_heading_rad = 0.7;
   config.segments = {{50, 0, 0.01, 0, 0.02}, {150, 0.01, 0.01, 0.02, 0.02}};
   const TrackGeometry geometry(config);
-  std::vector<TrackVertex> vertices;
-  for (double s = 0.0; s <= geometry.length_m(); s += 1.0) {
-    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
-  }
-  const TrackMap map = TrackMap::build(vertices, {}).value();
+  const TrackMap map = TrackMap::build(surveyTrack(geometry), {}).value();
   const double chainage = 120.5;
   const Eigen::Matrix3d rail = map.railFrame(chainage);
   EarthNavState truth = movingState();

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "monorail/core/simulation.hpp"
 #include "monorail/core/track_geometry.hpp"
 
 namespace monorail::core {
@@ -11,11 +12,7 @@ namespace {
 
 /// A surveyed map of the simulator's winding track, a vertex every metre.
 TrackMap surveyOf(const TrackGeometry& geometry, std::vector<SurveyedTag> tags = {}) {
-  std::vector<TrackVertex> vertices;
-  for (double s = 0.0; s <= geometry.length_m(); s += 1.0) {
-    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
-  }
-  auto map = TrackMap::build(vertices, std::move(tags));
+  auto map = TrackMap::build(surveyTrack(geometry), std::move(tags));
   EXPECT_TRUE(map) << map.error().message;
   return std::move(map).value();
 }

@@ -7,6 +7,7 @@
 #include "monorail/core/cab_trajectory.hpp"
 #include "monorail/core/imu_error_model.hpp"
 #include "monorail/core/rfid_model.hpp"
+#include "monorail/core/track_map.hpp"
 
 namespace monorail::core {
 
@@ -25,6 +26,10 @@ struct SimulationScenario {
   TagLayoutConfig tags;
   ReaderConfig reader;
 };
+
+/// The survey of a simulated track as `track.csv` holds it: a vertex every metre and one at
+/// the end.
+std::vector<TrackVertex> surveyTrack(const TrackGeometry& geometry);
 
 /// The sensor errors of an IMU grade.
 ImuErrorModel imuErrorModel(ImuGrade grade);

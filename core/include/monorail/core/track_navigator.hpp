@@ -129,7 +129,8 @@ class TrackNavigator {
   void startStrapdown(const AlignmentResult& aligned);
   void navigate(const Strapdown<EarthFrame>::Update& update);
   bool standingStill(double speed_mps) const;
-  void applyRailConstraints(const EarthNavState& state, double chainage_m);
+  /// `projection` is of `state`: the map's search runs once per update before the feedback.
+  void applyRailConstraints(const EarthNavState& state, const TrackProjection& projection);
   void applyFix(const RfidFix& fix, const EarthNavState& state);
   FusedState fusedState(const EarthNavState& state, bool standing_still) const;
   double chainageAt(std::int64_t t_ns) const;
