@@ -10,6 +10,7 @@ add_library(monorail_core
   src/imu_calibration.cpp
   src/imu_error_model.cpp
   src/imu_sample_checker.cpp
+  src/inertial_navigator.cpp
   src/interpolated_compensation.cpp
   src/paper_case.cpp
   src/rfid_model.cpp
@@ -24,7 +25,9 @@ add_library(monorail_core
   src/track_filter.cpp
   src/track_irregularity.cpp
   src/track_map.cpp
+  src/track_fusion.cpp
   src/track_navigator.cpp
+  src/track_navigator_config.cpp
 )
 target_include_directories(monorail_core PUBLIC include)
 find_package(Threads REQUIRED)  # the stop trial runs its stops in parallel
