@@ -16,6 +16,7 @@ add_library(monorail_core
   src/rfid_model.cpp
   src/rfid_pass.cpp
   src/rotation.cpp
+  src/simulated_crane.cpp
   src/simulation.cpp
   src/speed_profile.cpp
   src/stop_advisor.cpp

@@ -56,12 +56,22 @@ const char* toString(StopPhase phase) {
       return "overshoot";
     case StopPhase::kUncertain:
       return "uncertain";
+    case StopPhase::kNoPose:
+      return "no-pose";
   }
   return "unknown";
 }
 
 StopAdvisor::StopAdvisor(const TrackMap& map, const StopAdvisorConfig& config)
     : map_(map), config_(config) {}
+
+StopAdvisory StopAdvisor::withoutPose(std::int64_t t_ns) {
+  StopAdvisory advisory;
+  advisory.t_ns = t_ns;
+  if (target_) advisory.target_id = target_->id;
+  advisory.phase = StopPhase::kNoPose;
+  return advisory;
+}
 
 void StopAdvisor::setTarget(const StopTarget& target) {
   target_ = target;

@@ -7,23 +7,12 @@
 #include <string>
 #include <thread>
 
+#include "monorail/core/simulated_crane.hpp"
 #include "monorail/core/validation.hpp"
 
 namespace monorail::core {
 
 namespace {
-
-enum TrialStream : std::uint64_t { kVertical, kLateral, kImuNoise, kSurvey, kReader, kTarget };
-
-/// The surveyed map of a simulated track: a vertex every metre, the tags as surveyed.
-TrackMap surveyedMap(const TrackGeometry& geometry, const std::vector<Tag>& tags,
-                     double survey_sigma_m) {
-  std::vector<SurveyedTag> surveyed;
-  for (const Tag& tag : tags) {
-    surveyed.push_back({tag.epc, tag.surveyed_chainage_m, std::max(survey_sigma_m, 1e-3)});
-  }
-  return std::move(TrackMap::build(surveyTrack(geometry), std::move(surveyed))).value();
-}
 
 /// A target 10 to 150 m past a tag the crane will pass, and short of the track's end.
 StopTarget drawTarget(const StopTrialConfig& config, const std::vector<Tag>& tags, double start_m,
@@ -81,27 +70,12 @@ Result<Success> validate(const StopTrialConfig& c) {
 StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run) {
   const std::uint64_t run_seed = streamSeed(seed, 1000 + static_cast<std::uint64_t>(run));
   const SimulationScenario& scenario = config.scenario;
-  const TrackGeometry geometry(scenario.track);
-  const std::vector<Tag> tags =
-      layTags(scenario.tags, geometry.length_m(), streamSeed(run_seed, kSurvey));
-  const TrackMap map = surveyedMap(geometry, tags, scenario.tags.survey_sigma_m);
+  SimulatedCrane crane(scenario, config.driver, run_seed);
+  const TrackMap map = crane.surveyedMap();
   const double start_m = scenario.motion.start_chainage_m;
   const StopTarget target =
-      drawTarget(config, tags, start_m, geometry.length_m(), streamSeed(run_seed, kTarget));
-
-  const double irregular_length = geometry.length_m() + 10.0;
-  const TrackIrregularity vertical(scenario.vertical, irregular_length,
-                                   streamSeed(run_seed, kVertical));
-  const TrackIrregularity lateral(scenario.lateral, irregular_length,
-                                  streamSeed(run_seed, kLateral));
-  DriverModel driver(config.driver, start_m);
-  driver.advanceTo(0.01);
-  CabVibration vibration(scenario.crane, vertical, lateral, driver, 0.005);
-  const CabTrajectory trajectory(geometry, driver, scenario.vibration ? &vibration : nullptr,
-                                 scenario.hang_m, scenario.crane.wheelbase_m);
-  const ImuSynthesizer synthesizer(trajectory);
-  ImuErrorInjector imu(imuErrorModel(scenario.imu_grade), streamSeed(run_seed, kImuNoise));
-  RfidReaderModel reader(scenario.reader, tags, streamSeed(run_seed, kReader));
+      drawTarget(config, crane.tags(), start_m, crane.trackLength_m(),
+                 streamSeed(run_seed, static_cast<std::uint64_t>(CraneStream::kTarget)));
 
   TrackNavigatorConfig navigator_config = config.navigator;
   navigator_config.init_chainage_m = start_m;
@@ -113,31 +87,18 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
 
   StopRunResult result;
   result.target_m = target.chainage_m;
-  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.imu_rate_hz));
-  const auto round_ns = static_cast<std::int64_t>(std::llround(1e9 * reader.roundPeriod_s()));
-  std::int64_t next_round_ns = 0;
-  std::vector<RfidRead> reads;
   std::set<std::string> read_tags;
   std::set<std::string> missed_reported;
   double at_rest_since_s = -1.0;  ///< negative while the crane moves
   const double end_s = scenario.motion.start_dwell_s + config.max_drive_s;
-  for (std::int64_t k = 1;; ++k) {
-    const std::int64_t t_ns = k * period_ns;
-    const double t_s = secondsFromNanoseconds(t_ns);
-    // The crane drives on to just past this sample; commands act only after the delay.
-    driver.advanceTo(t_s + 2e-3);
-    vibration.extendTo(t_s + 1e-3);
-    for (; next_round_ns < t_ns; next_round_ns += round_ns) {
-      reads.clear();
-      reader.round(next_round_ns, trajectory.chainage_m(secondsFromNanoseconds(next_round_ns)),
-                   reads);
-      for (const RfidRead& read : reads) {
-        read_tags.insert(read.epc);
-        navigator.addRead(read);
-      }
+  for (;;) {
+    const SimulatedCrane::Step step = crane.step();
+    const double t_s = secondsFromNanoseconds(step.imu.t_ns);
+    for (const RfidRead& read : step.reads) {
+      read_tags.insert(read.epc);
+      navigator.addRead(read);
     }
-    const ImuSample exact = synthesizer.sample(t_ns - period_ns, t_ns);
-    const auto fused = navigator.addImu(imu.apply(exact, secondsFromNanoseconds(period_ns)));
+    const auto fused = navigator.addImu(step.imu);
     if (!fused) break;  // an alignment that failed: the run ends where it stands
     for (const RfidEvent& event : navigator.takeRfidEvents()) {
       if (event.kind == RfidEvent::Kind::kMissedTag) missed_reported.insert(event.epc);
@@ -148,12 +109,12 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
     if (!fused.value()) continue;
     const FusedState& state = *fused.value();
     const StopAdvisory advisory = advisor.advise(state);
-    driver.command(t_s, advisory.advised_speed_mps);
+    crane.command(t_s, advisory.advised_speed_mps);
     result.final_phase = advisory.phase;
 
     // The truth when the fused state holds: with the interpolated compensation it is a few
     // samples older than the last sample.
-    const double truth_m = driver.chainage(secondsFromNanoseconds(state.t_ns)).value;
+    const double truth_m = crane.truth(secondsFromNanoseconds(state.t_ns)).value;
     const double error = state.chainage_m - truth_m;
     result.along_track_errors_m.push_back(error);
     result.nees_sum += (error / state.sigma_chainage_m) * (error / state.sigma_chainage_m);
@@ -161,7 +122,7 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
       result.claimed_in_tolerance = true;
       if (std::abs(truth_m - target.chainage_m) > target.tolerance_m) result.false_claim = true;
     }
-    const bool at_rest = driver.chainage(t_s).first == 0.0 && t_s > navigator_config.align_s + 1.0;
+    const bool at_rest = crane.truth(t_s).first == 0.0 && t_s > navigator_config.align_s + 1.0;
     if (!at_rest) {
       at_rest_since_s = -1.0;
     } else if (at_rest_since_s < 0.0) {
@@ -171,12 +132,12 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
                          advisory.advised_speed_mps == 0.0;
     if (settled || t_s > end_s) break;
   }
-  const double final_m = driver.chainage(driver.drivenUntil_s()).value;
+  const double final_m = crane.truth(crane.drivenUntil_s()).value;
   result.final_chainage_m = final_m;
   result.stop_error_m = final_m - target.chainage_m;
   // Tags the antenna went past without a single read.
   const double antenna_end = final_m + scenario.reader.antenna_offset_m;
-  for (const Tag& tag : tags) {
+  for (const Tag& tag : crane.tags()) {
     const bool passed = tag.true_chainage_m > start_m + scenario.reader.antenna_offset_m &&
                         tag.true_chainage_m + 0.5 * scenario.reader.read_zone_m < antenna_end;
     if (passed && read_tags.count(tag.epc) == 0) {

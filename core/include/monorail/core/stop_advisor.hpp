@@ -47,6 +47,7 @@ enum class StopPhase {
   kHeld,       ///< standing, and the 95 % interval lies inside the tolerance
   kOvershoot,  ///< beyond the target by more than the tolerance
   kUncertain,  ///< the localisation cannot be trusted: creep on to the next tag
+  kNoPose,     ///< no fused solution comes: stand still until it returns
 };
 const char* toString(StopPhase phase);
 
@@ -70,6 +71,9 @@ class StopAdvisor {
   void setTarget(const StopTarget& target);
   void cancelTarget();
   StopAdvisory advise(const FusedState& state);
+  /// The safe state when the fused solution stopped coming (its producer died or stalled):
+  /// stop and claim nothing; the stop goes on where it was once solutions return.
+  StopAdvisory withoutPose(std::int64_t t_ns);
 
   /// The distance the crane needs to come to rest from `speed_mps` once told to stop:
   /// reaction, the braking ramp, then braking at `braking_mps2`.
