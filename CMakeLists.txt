@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(monorail_nav VERSION 0.1.0 LANGUAGES CXX)
+project(monorail_nav VERSION 0.1.0 LANGUAGES C CXX)
 
 # Why: the 2-core machines rebuild often; ccache makes a clean checkout's second build cheap.
 find_program(CCACHE_PROGRAM ccache)

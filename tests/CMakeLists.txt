@@ -53,3 +53,13 @@ if(MONORAIL_BUILD_BENCHMARKS)
   add_test(NAME strapdown_bench_smoke
            COMMAND strapdown_bench --benchmark_min_time=0.001 --benchmark_filter=N:4)
 endif()
+
+# The services as separate processes on loopback (tests/dds/chain-test). Serial: it paces
+# simulated cranes against the wall clock and needs both cores. Not under the sanitizers,
+# which slow the chain below the pace of its simulated clock.
+if(NOT MONORAIL_SANITIZE)
+  add_test(NAME dds_two_cranes_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/chain-test 17)
+  set_tests_properties(dds_two_cranes_chain PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 300
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+endif()

@@ -85,13 +85,17 @@ double SimulatedCrane::drivenUntil_s() const {
   return devices_->driver.drivenUntil_s();
 }
 
+std::vector<TrackVertex> SimulatedCrane::surveyedVertices() const {
+  return surveyTrack(devices_->geometry);
+}
+
 TrackMap SimulatedCrane::surveyedMap() const {
   std::vector<SurveyedTag> surveyed;
   for (const Tag& tag : tags_) {
     surveyed.push_back(
         {tag.epc, tag.surveyed_chainage_m, std::max(scenario_.tags.survey_sigma_m, 1e-3)});
   }
-  return std::move(TrackMap::build(surveyTrack(devices_->geometry), std::move(surveyed))).value();
+  return std::move(TrackMap::build(surveyedVertices(), std::move(surveyed))).value();
 }
 
 double SimulatedCrane::trackLength_m() const {

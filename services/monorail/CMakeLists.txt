@@ -1,4 +1,4 @@
-find_package(CLI11 2.1 CONFIG REQUIRED)
+
 
 # The offline tool. CLI11 is confined to main.cpp: it is a heavy header.
 add_executable(monorail

@@ -40,7 +40,10 @@ class SimulatedCrane {
   double drivenUntil_s() const;
 
   const std::vector<Tag>& tags() const { return tags_; }
-  /// The surveyed map: the track a vertex every metre, the tags where the survey put them.
+  const SimulationScenario& scenario() const { return scenario_; }
+  /// The surveyed track, a vertex every metre.
+  std::vector<TrackVertex> surveyedVertices() const;
+  /// The surveyed map: those vertices, the tags where the survey put them.
   TrackMap surveyedMap() const;
   double trackLength_m() const;
 

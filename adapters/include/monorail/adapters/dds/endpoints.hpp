@@ -1,0 +1,122 @@
+#pragma once
+// Typed topics, writers and readers over the generated C types, and the status counters a
+// service reports: deadlines missed, liveliness lost, samples lost or rejected.
+#include <dds/dds.h>
+
+#include <cstdint>
+#include <string>
+
+#include "monorail/adapters/dds/entity.hpp"
+#include "monorail/adapters/dds/topics.hpp"
+
+namespace monorail::dds {
+
+template <typename T>
+class Topic {
+ public:
+  explicit Topic(const Participant& participant) {
+    const Qos qos = topicQos(TopicTraits<T>::kKind);
+    topic_ = Entity(check(dds_create_topic(participant.handle(), TopicTraits<T>::descriptor(),
+                                           TopicTraits<T>::kName, qos.get(), nullptr),
+                          std::string("creating topic ") + TopicTraits<T>::kName));
+  }
+  dds_entity_t handle() const { return topic_.handle(); }
+
+ private:
+  Entity topic_;
+};
+
+/// What went wrong on the wire, as counted by a reader's or writer's status.
+struct StatusCounts {
+  std::uint64_t deadlines_missed = 0;
+  std::uint64_t liveliness_lost = 0;  ///< writers that stopped asserting their liveliness
+  std::uint64_t samples_lost = 0;
+  std::uint64_t samples_rejected = 0;
+  int alive_writers = 0;      ///< readers: matched writers alive now
+  int matched_endpoints = 0;  ///< matched readers (of a writer) or writers (of a reader)
+};
+
+template <typename T>
+class Writer {
+ public:
+  Writer(const Participant& participant, const Topic<T>& topic) {
+    const Qos qos = topicQos(TopicTraits<T>::kKind);
+    writer_ =
+        Entity(check(dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr),
+                     std::string("creating a writer of ") + TopicTraits<T>::kName));
+  }
+  /// Writes one sample; the error text names the topic.
+  std::string write(const T& sample) {
+    const dds_return_t code = dds_write(writer_.handle(), &sample);
+    return code < 0 ? describe(std::string("writing ") + TopicTraits<T>::kName, code) : "";
+  }
+  std::string dispose(const T& sample) {
+    const dds_return_t code = dds_dispose(writer_.handle(), &sample);
+    return code < 0 ? describe(std::string("disposing ") + TopicTraits<T>::kName, code) : "";
+  }
+  int matchedReaders() const {
+    dds_publication_matched_status_t status{};
+    check(dds_get_publication_matched_status(writer_.handle(), &status),
+          std::string("publication matched status of ") + TopicTraits<T>::kName);
+    return static_cast<int>(status.current_count);
+  }
+  dds_entity_t handle() const { return writer_.handle(); }
+
+ private:
+  Entity writer_;
+};
+
+/// Reader status of interest, enabled on every reader: the waitset wakes on each.
+inline constexpr std::uint32_t kReaderStatusMask =
+    DDS_DATA_AVAILABLE_STATUS | DDS_REQUESTED_DEADLINE_MISSED_STATUS |
+    DDS_LIVELINESS_CHANGED_STATUS | DDS_SAMPLE_LOST_STATUS | DDS_SAMPLE_REJECTED_STATUS |
+    DDS_SUBSCRIPTION_MATCHED_STATUS;
+
+/// Reads the reader's communication status into `counts` (adding to the totals). Returns
+/// the statuses that changed, as a mask.
+std::uint32_t updateReaderStatus(dds_entity_t reader, const char* topic, StatusCounts& counts);
+
+template <typename T>
+class Reader {
+ public:
+  Reader(const Participant& participant, const Topic<T>& topic) {
+    const Qos qos = topicQos(TopicTraits<T>::kKind);
+    reader_ =
+        Entity(check(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
+                     std::string("creating a reader of ") + TopicTraits<T>::kName));
+    check(dds_set_status_mask(reader_.handle(), kReaderStatusMask),
+          std::string("status mask of the reader of ") + TopicTraits<T>::kName);
+  }
+
+  /// Takes every sample there is and hands each to `on_sample(const T&, const
+  /// dds_sample_info_t&)`; invalid samples (disposes, unregisters) go with valid_data false.
+  template <typename F>
+  int takeAll(F&& on_sample) {
+    constexpr int kBatch = 32;
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    int total = 0;
+    for (;;) {
+      const dds_return_t n = check(dds_take(reader_.handle(), samples, infos, kBatch, kBatch),
+                                   std::string("taking ") + TopicTraits<T>::kName);
+      for (int i = 0; i < n; ++i) on_sample(*static_cast<const T*>(samples[i]), infos[i]);
+      if (n > 0) {
+        check(dds_return_loan(reader_.handle(), samples, n),
+              std::string("returning the loan of ") + TopicTraits<T>::kName);
+      }
+      total += n;
+      if (n < kBatch) return total;
+    }
+  }
+
+  /// The reader's status, added to the totals in `counts`.
+  std::uint32_t updateStatus(StatusCounts& counts) const {
+    return updateReaderStatus(reader_.handle(), TopicTraits<T>::kName, counts);
+  }
+  dds_entity_t handle() const { return reader_.handle(); }
+
+ private:
+  Entity reader_;
+};
+
+}  // namespace monorail::dds

@@ -1,0 +1,216 @@
+#include "service.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "monorail/adapters/dds/convert.hpp"
+
+namespace monorail::service {
+
+const toml::node* Section::node(const std::string& key) {
+  known_.insert(key);
+  return table_ == nullptr ? nullptr : table_->get(key);
+}
+
+double Section::number(const std::string& key, double fallback, double min, double max) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return fallback;
+  const std::optional<double> value = n->value<double>();
+  if (!value || !(*value >= min && *value <= max)) {
+    if (!error_) {
+      error_ = name_ + "." + key + ": expected a number in [" + std::to_string(min) + ", " +
+               std::to_string(max) + "]";
+    }
+    return fallback;
+  }
+  return *value;
+}
+
+std::int64_t Section::integer(const std::string& key, std::int64_t fallback, std::int64_t min,
+                              std::int64_t max) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return fallback;
+  const std::optional<std::int64_t> value =
+      n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
+  if (!value || *value < min || *value > max) {
+    if (!error_) {
+      error_ = name_ + "." + key + ": expected an integer in [" + std::to_string(min) + ", " +
+               std::to_string(max) + "]";
+    }
+    return fallback;
+  }
+  return *value;
+}
+
+std::string Section::text(const std::string& key, const std::string& fallback) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return fallback;
+  if (!n->is_string()) {
+    if (!error_) error_ = name_ + "." + key + ": expected a string";
+    return fallback;
+  }
+  return *n->value<std::string>();
+}
+
+bool Section::flag(const std::string& key, bool fallback) {
+  const toml::node* n = node(key);
+  if (n == nullptr) return fallback;
+  if (!n->is_boolean()) {
+    if (!error_) error_ = name_ + "." + key + ": expected true or false";
+    return fallback;
+  }
+  return *n->value<bool>();
+}
+
+core::Result<core::Success> Section::finish() const {
+  if (error_) return core::Error{*error_};
+  if (table_ != nullptr) {
+    for (const auto& [key, value] : *table_) {
+      if (known_.count(std::string(key.str())) == 0) {
+        return core::Error{name_ + "." + std::string(key.str()) + ": unknown key"};
+      }
+    }
+  }
+  return core::Success{};
+}
+
+core::Result<Config> Config::load(const std::string& path) {
+  try {
+    Config config;
+    config.path_ = path;
+    config.table_ = toml::parse_file(path);
+    return config;
+  } catch (const toml::parse_error& e) {
+    std::ostringstream where;
+    where << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+          << e.description();
+    return core::Error{where.str()};
+  }
+}
+
+Section Config::section(const std::string& name) const {
+  return Section(table_[name].as_table(), name);
+}
+
+std::string Config::resolve(const std::string& path) const {
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(path_).parent_path() / path).lexically_normal().string();
+}
+
+std::string Config::text() const {
+  std::ostringstream out;
+  out << toml::toml_formatter(table_);
+  return out.str();
+}
+
+core::Result<ServiceSettings> readServiceSettings(const Config& config) {
+  Section section = config.section("service");
+  ServiceSettings settings;
+  settings.crane_id = section.text("crane_id", "");
+  settings.domain_id = static_cast<int>(section.integer("domain_id", 0, 0, 230));
+  settings.dds_config = section.text("dds_config", "");
+  settings.log_level = section.text("log_level", "info");
+  if (auto done = section.finish(); !done) return done.error();
+  if (spdlog::level::from_str(settings.log_level) == spdlog::level::off &&
+      settings.log_level != "off") {
+    return core::Error{"service.log_level: expected trace, debug, info, warn, error or off"};
+  }
+  if (!settings.dds_config.empty() && settings.dds_config.find('<') == std::string::npos &&
+      settings.dds_config.rfind("file://", 0) != 0) {
+    settings.dds_config = "file://" + config.resolve(settings.dds_config);
+  }
+  return settings;
+}
+
+core::Result<NavigationSettings> readNavigationSettings(const Config& config) {
+  Section s = config.section("navigation");
+  NavigationSettings settings;
+  settings.track_csv = config.resolve(s.text("track_csv", ""));
+  settings.tags_csv = config.resolve(s.text("tags_csv", ""));
+  core::TrackNavigatorConfig& n = settings.navigator;
+  n.init_chainage_m = s.number("init_chainage_m", n.init_chainage_m, -1e6, 1e6);
+  n.init_chainage_sigma_m = s.number("init_chainage_sigma_m", n.init_chainage_sigma_m, 0, 100);
+  n.align_s = s.number("align_s", n.align_s, 0, 3600);
+  n.hang_m = s.number("hang_m", n.hang_m, 0, 5);
+  const std::string compensation = s.text("compensation", "interpolated");
+  n.lookahead = static_cast<int>(s.integer("lookahead", n.lookahead, 1, 8));
+  n.subsamples = static_cast<int>(s.integer("subsamples", n.subsamples, 1, 6));
+  n.pass.antenna_offset_m = s.number("antenna_offset_m", n.pass.antenna_offset_m, -10, 10);
+  n.pass.read_miss_probability =
+      s.number("read_miss_probability", n.pass.read_miss_probability, 0, 0.99);
+  if (auto done = s.finish(); !done) return done.error();
+  if (compensation != "interpolated" && compensation != "paper") {
+    return core::Error{"navigation.compensation: expected interpolated or paper"};
+  }
+  n.compensation = compensation == "paper"
+                       ? core::TrackNavigatorConfig::Compensation::kPaper
+                       : core::TrackNavigatorConfig::Compensation::kInterpolated;
+  if (settings.track_csv.empty() || settings.tags_csv.empty()) {
+    return core::Error{"navigation.track_csv and navigation.tags_csv are required"};
+  }
+  if (auto valid = core::validate(n); !valid) {
+    return core::Error{"navigation." + valid.error().message};
+  }
+  return settings;
+}
+
+Status::Status(const dds::Participant& participant, std::string service, std::string crane_id)
+    : topic_(participant),
+      writer_(participant, topic_),
+      service_(std::move(service)),
+      crane_id_(std::move(crane_id)) {}
+
+void Status::rejected(const std::string& what) {
+  ++samples_rejected;
+  if (samples_rejected <= 10 || samples_rejected % 100 == 0) {
+    spdlog::warn("rejected ({} so far): {}", samples_rejected, what);
+  }
+  last_error_ = what;
+}
+
+void Status::error(const std::string& what) {
+  spdlog::error("{}", what);
+  last_error_ = what;
+}
+
+void Status::setState(monorail_ServiceState state) {
+  if (state == state_) return;
+  state_ = state;
+  publish();
+}
+
+void Status::beat() {
+  if (std::chrono::steady_clock::now() - last_beat_ >= std::chrono::seconds(1)) publish();
+}
+
+void Status::publish() {
+  last_beat_ = std::chrono::steady_clock::now();
+  monorail_ServiceStatus sample{};
+  static_cast<void>(dds::copyKey(sample.service, sizeof sample.service, service_, "service"));
+  if (!crane_id_.empty()) {
+    static_cast<void>(dds::copyKey(sample.crane_id, sizeof sample.crane_id, crane_id_, "crane"));
+  }
+  sample.state = state_;
+  sample.samples_in = samples_in;
+  sample.samples_out = samples_out;
+  sample.samples_rejected = samples_rejected;
+  sample.samples_lost = samples_lost + wire.samples_lost;
+  sample.deadlines_missed = wire.deadlines_missed;
+  sample.liveliness_lost = wire.liveliness_lost;
+  const std::string error = last_error_.substr(0, sizeof sample.last_error - 1);
+  std::copy(error.begin(), error.end(), sample.last_error);
+  if (const std::string failed = writer_.write(sample); !failed.empty()) {
+    spdlog::error("{}", failed);
+  }
+}
+
+void setUpLogging(const std::string& service, const std::string& level) {
+  auto logger = spdlog::stderr_color_mt(service);
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %n %l: %v");
+  spdlog::set_level(spdlog::level::from_str(level));
+}
+
+}  // namespace monorail::service

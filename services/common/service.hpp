@@ -1,0 +1,114 @@
+#pragma once
+// What every service shares: its configuration file (TOML, checked at start and printed
+// once), logging, the DDS participant and waitset with shutdown on SIGINT and SIGTERM, and the
+// ServiceStatus heartbeat with its counters.
+#include <spdlog/spdlog.h>
+#include <toml++/toml.h>
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "monorail/adapters/dds/endpoints.hpp"
+#include "monorail/adapters/dds/waitset.hpp"
+#include "monorail/core/result.hpp"
+#include "monorail/core/track_navigator_config.hpp"
+
+namespace monorail::service {
+
+/// Reads one section of the configuration, and fails on keys it was not asked for.
+class Section {
+ public:
+  Section(const toml::table* table, std::string name) : table_(table), name_(std::move(name)) {}
+  double number(const std::string& key, double fallback, double min, double max);
+  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t min,
+                       std::int64_t max);
+  std::string text(const std::string& key, const std::string& fallback);
+  bool flag(const std::string& key, bool fallback);
+  /// The first problem: a wrong type, a value out of range or a key not known.
+  core::Result<core::Success> finish() const;
+
+ private:
+  const toml::node* node(const std::string& key);
+  const toml::table* table_;
+  std::string name_;
+  std::set<std::string> known_;
+  std::optional<std::string> error_;
+};
+
+class Config {
+ public:
+  static core::Result<Config> load(const std::string& path);
+  Section section(const std::string& name) const;
+  /// A path in the file, relative to the file's folder.
+  std::string resolve(const std::string& path) const;
+  const std::string& path() const { return path_; }
+  std::string text() const;
+
+ private:
+  std::string path_;
+  toml::table table_;
+};
+
+struct ServiceSettings {
+  std::string crane_id;
+  int domain_id = 0;
+  std::string dds_config;  ///< URI or file; empty: CYCLONEDDS_URI
+  std::string log_level = "info";
+};
+core::Result<ServiceSettings> readServiceSettings(const Config& config);
+
+/// The [navigation] section: the map files, the stand and the navigation's settings.
+struct NavigationSettings {
+  std::string track_csv;
+  std::string tags_csv;
+  core::TrackNavigatorConfig navigator;
+};
+core::Result<NavigationSettings> readNavigationSettings(const Config& config);
+
+/// Counters and state reported on ServiceStatus.
+class Status {
+ public:
+  Status(const dds::Participant& participant, std::string service, std::string crane_id);
+  std::uint64_t samples_in = 0;
+  std::uint64_t samples_out = 0;
+  std::uint64_t samples_rejected = 0;
+  std::uint64_t samples_lost = 0;
+  dds::StatusCounts wire;  ///< the readers' statuses, summed
+  /// A bad sample: counted, logged (the first ten of each kind and then every hundredth), and
+  /// its text kept as the last error.
+  void rejected(const std::string& what);
+  void error(const std::string& what);
+  void setState(monorail_ServiceState state);
+  /// Publishes the heartbeat once a second of wall time, and at once after a change of state.
+  void beat();
+
+ private:
+  void publish();
+  dds::Topic<monorail_ServiceStatus> topic_;
+  dds::Writer<monorail_ServiceStatus> writer_;
+  std::string service_;
+  std::string crane_id_;
+  monorail_ServiceState state_ = monorail_SERVICE_STARTING;
+  std::string last_error_;
+  std::chrono::steady_clock::time_point last_beat_{};
+};
+
+/// The loop of a service: waits on its readers, calls `on_wake` with what woke it (empty on a
+/// timeout) until a shutdown signal, beating the heartbeat on the way.
+template <typename OnWake>
+void runLoop(dds::WaitSet& waitset, Status& status, OnWake&& on_wake) {
+  status.setState(monorail_SERVICE_RUNNING);
+  while (!waitset.stopping()) {
+    on_wake(waitset.wait(DDS_MSECS(100)));
+    status.beat();
+  }
+  status.setState(monorail_SERVICE_STOPPING);
+}
+
+void setUpLogging(const std::string& service, const std::string& level);
+
+}  // namespace monorail::service

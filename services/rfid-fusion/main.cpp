@@ -1,0 +1,199 @@
+// monorail-rfid-fusion: NavState and RfidRead in; NavCorrection, FusedPose and RailFix out.
+// Each NavState of an update is answered at once with its correction; reads are taken at the
+// first update at or after their time, whenever they arrive. When the SINS aligns anew (a new
+// run), the fusion starts again where its last solution was.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "../common/service.hpp"
+#include "monorail/adapters/dds/convert.hpp"
+#include "monorail/adapters/track_files.hpp"
+#include "monorail/core/track_fusion.hpp"
+
+namespace monorail {
+namespace {
+
+class Fusion {
+ public:
+  Fusion(const service::ServiceSettings& service, const service::NavigationSettings& navigation,
+         const core::TrackMap& map, dds::Participant& participant)
+      : crane_id_(service.crane_id),
+        navigation_(navigation),
+        fusion_(map, navigation.navigator),
+        state_topic_(participant),
+        correction_topic_(participant),
+        read_topic_(participant),
+        pose_topic_(participant),
+        fix_topic_(participant),
+        states_(participant, state_topic_),
+        reads_(participant, read_topic_),
+        corrections_(participant, correction_topic_),
+        poses_(participant, pose_topic_),
+        fixes_(participant, fix_topic_),
+        status_(participant, "monorail-rfid-fusion", service.crane_id) {}
+
+  void attach(dds::WaitSet& waitset) {
+    waitset.attach(states_.handle());
+    waitset.attach(reads_.handle());
+  }
+  service::Status& status() { return status_; }
+
+  void onWake() {
+    states_.updateStatus(status_.wire);
+    reads_.updateStatus(status_.wire);
+    // Reads first: of what is there, they belong before the updates.
+    reads_.takeAll([&](const monorail_RfidRead& read, const dds_sample_info_t& info) {
+      if (!info.valid_data || std::string(read.crane_id) != crane_id_) return;
+      ++status_.samples_in;
+      auto converted = dds::fromDds(read);
+      if (!converted) return status_.rejected(converted.error().message);
+      fusion_.addRead(converted.value());
+    });
+    states_.takeAll([&](const monorail_NavState& state, const dds_sample_info_t& info) {
+      if (info.valid_data && std::string(state.crane_id) == crane_id_) onState(state);
+    });
+  }
+
+ private:
+  void onState(const monorail_NavState& state) {
+    ++status_.samples_in;
+    if (state.mode == monorail_NAV_ALIGNING) return;
+    auto output = dds::fromDds(state);
+    if (!output) return status_.rejected(output.error().message);
+    if (output.value().alignment) return start(state, *output.value().alignment);
+    if (state.run_id != run_id_ || !fusion_.started()) {
+      return status_.rejected("NavState crane '" + crane_id_ + "' run " +
+                              std::to_string(state.run_id) + " sequence " +
+                              std::to_string(state.sequence_number) +
+                              ": an update of a run whose alignment was not seen");
+    }
+    if (state.sequence_number != sequence_ + 1) {
+      status_.samples_lost +=
+          state.sequence_number > sequence_ + 1 ? state.sequence_number - sequence_ - 1 : 0;
+      status_.rejected("NavState crane '" + crane_id_ + "': sequence " +
+                       std::to_string(state.sequence_number) + " after " +
+                       std::to_string(sequence_));
+      if (state.sequence_number <= sequence_) return;
+    }
+    sequence_ = state.sequence_number;
+    send(fusion_.update(*output.value().update));
+    publishPose();
+    publishFixes();
+  }
+
+  void start(const monorail_NavState& state, const core::AlignmentResult& alignment) {
+    const core::TrackNavigatorConfig& config = navigation_.navigator;
+    // The first alignment stands where the configuration says; a later one (the SINS started
+    // again) where the last solution was, as well as it was known.
+    const bool again = fusion_.started();
+    const double chainage = again ? fusion_.latest().chainage_m : config.init_chainage_m;
+    const double sigma =
+        again ? std::max(fusion_.latest().sigma_chainage_m, config.init_chainage_sigma_m)
+              : config.init_chainage_sigma_m;
+    run_id_ = state.run_id;
+    sequence_ = state.sequence_number;
+    spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_,
+                 chainage, sigma);
+    send(fusion_.start(alignment, state.sample_period_ns, chainage, sigma));
+    publishPose();
+  }
+
+  void send(const core::NavigationCorrection& correction) {
+    monorail_NavCorrection sample;
+    dds::toDds(crane_id_, run_id_, sequence_, correction, sample);
+    write(corrections_, sample);
+  }
+
+  void publishPose() {
+    monorail_FusedPose pose;
+    dds::toDds(crane_id_, fusion_.latest(), pose);
+    write(poses_, pose);
+  }
+
+  void publishFixes() {
+    for (const core::FixRecord& record : fusion_.takeFixRecords()) {
+      monorail_RailFix fix;
+      dds::toDds(crane_id_, record, fix);
+      spdlog::info("tag {}: innovation {:+.3f} m, NIS {:.2f}, {}", record.fix.epc,
+                   record.record.innovation(0), record.record.normalised_innovation_squared,
+                   record.record.accepted ? "accepted" : "rejected");
+      write(fixes_, fix);
+    }
+    for (const core::RfidEvent& event : fusion_.takeRfidEvents()) {
+      monorail_RailFix fix;
+      dds::toDds(crane_id_, event, fix);
+      spdlog::warn("tag {}: {}", event.epc,
+                   event.kind == core::RfidEvent::Kind::kMissedTag ? "missed" : "unknown");
+      write(fixes_, fix);
+    }
+  }
+
+  template <typename W, typename T>
+  void write(W& writer, const T& sample) {
+    if (const std::string failed = writer.write(sample); !failed.empty()) {
+      return status_.error(failed);
+    }
+    ++status_.samples_out;
+  }
+
+  std::string crane_id_;
+  service::NavigationSettings navigation_;
+  core::TrackFusion fusion_;
+  dds::Topic<monorail_NavState> state_topic_;
+  dds::Topic<monorail_NavCorrection> correction_topic_;
+  dds::Topic<monorail_RfidRead> read_topic_;
+  dds::Topic<monorail_FusedPose> pose_topic_;
+  dds::Topic<monorail_RailFix> fix_topic_;
+  dds::Reader<monorail_NavState> states_;
+  dds::Reader<monorail_RfidRead> reads_;
+  dds::Writer<monorail_NavCorrection> corrections_;
+  dds::Writer<monorail_FusedPose> poses_;
+  dds::Writer<monorail_RailFix> fixes_;
+  service::Status status_;
+  std::uint64_t run_id_ = 0;
+  std::uint64_t sequence_ = 0;
+};
+
+}  // namespace
+}  // namespace monorail
+
+int main(int argc, char** argv) {
+  using namespace monorail;
+  dds::ShutdownSignals signals;
+  CLI::App app{"monorail-rfid-fusion: the track-constrained fusion of one crane"};
+  std::string config_path;
+  std::string crane_id;
+  app.add_option("--config", config_path, "configuration file (TOML)")->required();
+  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
+  CLI11_PARSE(app, argc, argv);
+  auto config = service::Config::load(config_path);
+  if (!config)
+    return std::fprintf(stderr, "monorail-rfid-fusion: %s\n", config.error().message.c_str()), 2;
+  auto settings = service::readServiceSettings(config.value());
+  auto navigation = service::readNavigationSettings(config.value());
+  if (!settings || !navigation) {
+    std::fprintf(stderr, "monorail-rfid-fusion: %s: %s\n", config_path.c_str(),
+                 (!settings ? settings.error() : navigation.error()).message.c_str());
+    return 2;
+  }
+  if (!crane_id.empty()) settings.value().crane_id = crane_id;
+  service::setUpLogging("monorail-rfid-fusion", settings.value().log_level);
+  auto map = adapters::loadTrackMap(navigation.value().track_csv, navigation.value().tags_csv);
+  if (!map)
+    return std::fprintf(stderr, "monorail-rfid-fusion: %s\n", map.error().message.c_str()), 2;
+  spdlog::info("crane '{}', configuration {}:\n{}", settings.value().crane_id, config_path,
+               config.value().text());
+  try {
+    dds::Participant participant(settings.value().domain_id, settings.value().dds_config);
+    Fusion fusion(settings.value(), navigation.value(), map.value(), participant);
+    dds::WaitSet waitset(participant);
+    fusion.attach(waitset);
+    signals.notify(waitset);
+    service::runLoop(waitset, fusion.status(), [&](const auto&) { fusion.onWake(); });
+  } catch (const dds::DdsError& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+  spdlog::info("stopped");
+  return 0;
+}

@@ -1,0 +1,315 @@
+// monorail-sim: the simulated crane as a process. It publishes what its IMU and RFID reader
+// would (ImuBatch, RfidRead) and its truth (CraneTruth), on a simulated clock paced at --rate
+// times real time, and drives as crane control would on the StopAdvisory it receives. It
+// judges the navigation against its truth as it goes, and when the crane has stood still at
+// the end of a stop it writes the result and ends.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "../common/service.hpp"
+#include "monorail/adapters/dds/convert.hpp"
+#include "monorail/adapters/scenario_file.hpp"
+#include "monorail/adapters/simulation_csv.hpp"
+#include "monorail/core/simulated_crane.hpp"
+#include "monorail/core/stop_trial.hpp"
+
+namespace monorail {
+namespace {
+
+struct SimOptions {
+  std::string scenario_path;
+  std::uint64_t seed = 1;
+  double rate = 1.0;
+  int batch = 1;
+  double max_seconds = 1200.0;
+  double settle_s = 5.0;
+  std::string result_path;
+};
+
+/// What the navigation got right and wrong, judged against the truth.
+struct Evaluation {
+  std::optional<core::StopTarget> target;
+  std::vector<double> along_track_errors_m;
+  double nees_sum = 0.0;
+  bool claimed = false;
+  bool false_claim = false;
+  int fixes_accepted = 0;
+  int fixes_rejected = 0;
+  int missed_reported = 0;
+};
+
+class Sim {
+ public:
+  Sim(const std::string& crane_id, const SimOptions& options,
+      const core::SimulationScenario& scenario, dds::Participant& participant)
+      : crane_id_(crane_id),
+        options_(options),
+        crane_(scenario, core::DriverModelConfig{}, options.seed),
+        dwell_s_(scenario.motion.start_dwell_s),
+        imu_topic_(participant),
+        read_topic_(participant),
+        truth_topic_(participant),
+        advisory_topic_(participant),
+        pose_topic_(participant),
+        target_topic_(participant),
+        fix_topic_(participant),
+        imu_(participant, imu_topic_),
+        reads_(participant, read_topic_),
+        truth_(participant, truth_topic_),
+        advisories_(participant, advisory_topic_),
+        poses_(participant, pose_topic_),
+        targets_(participant, target_topic_),
+        fixes_(participant, fix_topic_),
+        status_(participant, "monorail-sim", crane_id) {}
+
+  /// Runs until the stop is over, the time is up or `stopping` says so; the final chainage.
+  double run(const dds::WaitSet& stopping) {
+    status_.setState(monorail_SERVICE_RUNNING);
+    const auto start = std::chrono::steady_clock::now();
+    double at_rest_since_s = -1.0;
+    bool moved = false;
+    for (;;) {
+      const core::SimulatedCrane::Step step = crane_.step();
+      const double t_s = core::secondsFromNanoseconds(step.imu.t_ns);
+      for (const core::RfidRead& read : step.reads) publishRead(read);
+      batch_.push_back(step.imu);
+      if (static_cast<int>(batch_.size()) >= options_.batch) publishBatch();
+      if (step.imu.t_ns % 100'000'000 == 0) publishTruth(t_s);
+      std::this_thread::sleep_until(start + std::chrono::duration<double>(t_s / options_.rate));
+      takeInputs(t_s);
+      status_.beat();
+      // The services may lag the simulated clock (the alignment takes a while to compute), so
+      // the stop is over only after the crane has moved.
+      moved = moved || crane_.truth(t_s).first != 0.0;
+      const bool at_rest = moved && crane_.truth(t_s).first == 0.0 && t_s > dwell_s_ + 1.0;
+      at_rest_since_s = !at_rest ? -1.0 : at_rest_since_s < 0.0 ? t_s : at_rest_since_s;
+      const bool settled = at_rest_since_s >= 0.0 && t_s - at_rest_since_s >= options_.settle_s &&
+                           last_speed_ == 0.0 && evaluation_.target;
+      if (settled || t_s > options_.max_seconds || stopping.stopping()) break;
+    }
+    status_.setState(monorail_SERVICE_STOPPING);
+    return crane_.truth(crane_.drivenUntil_s()).value;
+  }
+
+  const Evaluation& evaluation() const { return evaluation_; }
+
+ private:
+  void publishRead(const core::RfidRead& read) {
+    read_tags_.insert(read.epc);
+    monorail_RfidRead sample;
+    dds::toDds(crane_id_, ++read_sequence_, read, sample);
+    write(reads_, sample);
+  }
+  void publishBatch() {
+    monorail_ImuBatch sample;
+    dds::toDds(crane_id_, ++batch_sequence_, batch_, monorail_IMU_STATUS_OK, storage_, sample);
+    write(imu_, sample);
+    batch_.clear();
+  }
+  void publishTruth(double t_s) {
+    const core::Jet truth = crane_.truth(t_s);
+    monorail_CraneTruth sample{};
+    static_cast<void>(dds::copyKey(sample.crane_id, sizeof sample.crane_id, crane_id_, "crane"));
+    sample.t_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
+    sample.chainage_m = truth.value;
+    sample.speed_mps = truth.first;
+    write(truth_, sample);
+  }
+  template <typename W, typename T>
+  void write(W& writer, const T& sample) {
+    if (const std::string failed = writer.write(sample); !failed.empty()) {
+      return status_.error(failed);
+    }
+    ++status_.samples_out;
+  }
+
+  void takeInputs(double t_s) {
+    advisories_.updateStatus(status_.wire);
+    advisories_.takeAll([&](const monorail_StopAdvisory& a, const dds_sample_info_t& info) {
+      if (!info.valid_data || std::string(a.crane_id) != crane_id_) return;
+      ++status_.samples_in;
+      auto advisory = dds::fromDds(a);
+      if (!advisory) return status_.rejected(advisory.error().message);
+      last_speed_ = advisory.value().advised_speed_mps;
+      crane_.command(t_s, last_speed_);
+      if (advisory.value().in_tolerance && evaluation_.target) {
+        evaluation_.claimed = true;
+        const double truth_m = crane_.truth(t_s).value;
+        if (std::abs(truth_m - evaluation_.target->chainage_m) > evaluation_.target->tolerance_m) {
+          evaluation_.false_claim = true;
+        }
+      }
+    });
+    poses_.takeAll([&](const monorail_FusedPose& p, const dds_sample_info_t& info) {
+      if (!info.valid_data || std::string(p.crane_id) != crane_id_) return;
+      auto pose = dds::fromDds(p);
+      if (!pose || pose.value().status == core::NavigationStatus::kAligning) return;
+      const double pose_s = core::secondsFromNanoseconds(pose.value().t_ns);
+      if (pose_s > crane_.drivenUntil_s() || pose.value().sigma_chainage_m <= 0.0) return;
+      const double error = pose.value().chainage_m - crane_.truth(pose_s).value;
+      evaluation_.along_track_errors_m.push_back(error);
+      evaluation_.nees_sum += std::pow(error / pose.value().sigma_chainage_m, 2);
+    });
+    targets_.takeAll([&](const monorail_StopTarget& t, const dds_sample_info_t& info) {
+      if (!info.valid_data || std::string(t.crane_id) != crane_id_) return;
+      if (auto target = dds::fromDds(t)) evaluation_.target = target.value();
+    });
+    fixes_.takeAll([&](const monorail_RailFix& f, const dds_sample_info_t& info) {
+      if (!info.valid_data || std::string(f.crane_id) != crane_id_) return;
+      if (f.kind == monorail_FIX_ACCEPTED) ++evaluation_.fixes_accepted;
+      if (f.kind == monorail_FIX_REJECTED) ++evaluation_.fixes_rejected;
+      if (f.kind == monorail_FIX_MISSED_TAG) missed_reported_.insert(f.epc);
+    });
+  }
+
+ public:
+  int missedDetected(double final_m) const { return countMissed(final_m, true); }
+  int missedTotal(double final_m) const { return countMissed(final_m, false); }
+
+ private:
+  /// Tags the antenna went past without a single read (and, with `reported`, that the
+  /// navigation reported).
+  int countMissed(double final_m, bool reported) const {
+    const core::ReaderConfig& reader = scenario().reader;
+    int count = 0;
+    for (const core::Tag& tag : crane_.tags()) {
+      const bool passed =
+          tag.true_chainage_m > scenario().motion.start_chainage_m + reader.antenna_offset_m &&
+          tag.true_chainage_m + 0.5 * reader.read_zone_m < final_m + reader.antenna_offset_m;
+      if (passed && read_tags_.count(tag.epc) == 0 &&
+          (!reported || missed_reported_.count(tag.epc) != 0)) {
+        ++count;
+      }
+    }
+    return count;
+  }
+  const core::SimulationScenario& scenario() const { return crane_.scenario(); }
+
+  std::string crane_id_;
+  SimOptions options_;
+  core::SimulatedCrane crane_;
+  double dwell_s_;
+  dds::Topic<monorail_ImuBatch> imu_topic_;
+  dds::Topic<monorail_RfidRead> read_topic_;
+  dds::Topic<monorail_CraneTruth> truth_topic_;
+  dds::Topic<monorail_StopAdvisory> advisory_topic_;
+  dds::Topic<monorail_FusedPose> pose_topic_;
+  dds::Topic<monorail_StopTarget> target_topic_;
+  dds::Topic<monorail_RailFix> fix_topic_;
+  dds::Writer<monorail_ImuBatch> imu_;
+  dds::Writer<monorail_RfidRead> reads_;
+  dds::Writer<monorail_CraneTruth> truth_;
+  dds::Reader<monorail_StopAdvisory> advisories_;
+  dds::Reader<monorail_FusedPose> poses_;
+  dds::Reader<monorail_StopTarget> targets_;
+  dds::Reader<monorail_RailFix> fixes_;
+  service::Status status_;
+  std::vector<core::ImuSample> batch_;
+  std::vector<monorail_ImuIncrement> storage_;
+  std::uint64_t batch_sequence_ = 0;
+  std::uint64_t read_sequence_ = 0;
+  double last_speed_ = 0.0;
+  Evaluation evaluation_;
+  std::set<std::string> read_tags_;
+  std::set<std::string> missed_reported_;
+};
+
+core::Result<core::Success> writeSurvey(const core::SimulatedCrane& crane,
+                                        const std::string& folder) {
+  auto sink = adapters::SimulationCsvSink::create(folder);
+  if (!sink) return sink.error();
+  for (const core::TrackVertex& vertex : crane.surveyedVertices()) {
+    sink.value()->trackVertex(vertex.chainage_m, vertex.position);
+  }
+  for (const core::Tag& tag : crane.tags()) sink.value()->tag(tag);
+  return sink.value()->close();
+}
+
+void writeResult(const std::string& path, const std::string& crane_id, const Sim& sim,
+                 double final_m) {
+  const Evaluation& e = sim.evaluation();
+  std::ofstream out(path);
+  const double target = e.target ? e.target->chainage_m : std::nan("");
+  const double nees = e.along_track_errors_m.empty()
+                          ? 0.0
+                          : e.nees_sum / static_cast<double>(e.along_track_errors_m.size());
+  out.precision(17);
+  out << "{\n  \"crane_id\": \"" << crane_id << "\",\n  \"target_m\": " << target
+      << ",\n  \"final_chainage_m\": " << final_m << ",\n  \"stop_error_m\": " << final_m - target
+      << ",\n  \"along_track_error_p95_m\": "
+      << core::absoluteQuantile(e.along_track_errors_m, 0.95)
+      << ",\n  \"along_track_samples\": " << e.along_track_errors_m.size()
+      << ",\n  \"nees_mean\": " << nees
+      << ",\n  \"claimed_in_tolerance\": " << (e.claimed ? "true" : "false")
+      << ",\n  \"false_in_tolerance_claims\": " << (e.false_claim ? 1 : 0)
+      << ",\n  \"missed_tags_detected\": " << sim.missedDetected(final_m)
+      << ",\n  \"missed_tags_total\": " << sim.missedTotal(final_m)
+      << ",\n  \"fixes_accepted\": " << e.fixes_accepted
+      << ",\n  \"fixes_rejected\": " << e.fixes_rejected << "\n}\n";
+}
+
+}  // namespace
+}  // namespace monorail
+
+int main(int argc, char** argv) {
+  using namespace monorail;
+  dds::ShutdownSignals signals;
+  CLI::App app{"monorail-sim: a simulated crane with its IMU and RFID reader"};
+  std::string config_path;
+  std::string crane_id;
+  std::string survey_out;
+  SimOptions options;
+  app.add_option("--config", config_path, "configuration file (TOML)")->required();
+  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
+  app.add_option("--scenario", options.scenario_path, "scenario file (TOML)")->required();
+  app.add_option("--seed", options.seed, "the run's seed: track, devices, survey");
+  app.add_option("--rate", options.rate, "simulated seconds per second")
+      ->check(CLI::Range(0.01, 1000.0));
+  app.add_option("--batch", options.batch, "IMU samples per ImuBatch")->check(CLI::Range(1, 64));
+  app.add_option("--max-seconds", options.max_seconds, "simulated time at most")
+      ->check(CLI::Range(1.0, 1e6));
+  app.add_option("--result", options.result_path, "the stop's result (JSON)");
+  app.add_option("--survey-out", survey_out,
+                 "write track.csv and tags.csv of the run here, and end");
+  CLI11_PARSE(app, argc, argv);
+  auto config = service::Config::load(config_path);
+  if (!config) return std::fprintf(stderr, "monorail-sim: %s\n", config.error().message.c_str()), 2;
+  auto settings = service::readServiceSettings(config.value());
+  if (!settings) {
+    std::fprintf(stderr, "monorail-sim: %s: %s\n", config_path.c_str(),
+                 settings.error().message.c_str());
+    return 2;
+  }
+  if (!crane_id.empty()) settings.value().crane_id = crane_id;
+  auto scenario = adapters::loadScenario(options.scenario_path);
+  if (!scenario)
+    return std::fprintf(stderr, "monorail-sim: %s\n", scenario.error().message.c_str()), 2;
+  service::setUpLogging("monorail-sim", settings.value().log_level);
+  const std::uint64_t run_seed = core::streamSeed(options.seed, 1000);
+  if (!survey_out.empty()) {
+    const core::SimulatedCrane crane(scenario.value(), core::DriverModelConfig{}, run_seed);
+    if (auto written = writeSurvey(crane, survey_out); !written) {
+      return std::fprintf(stderr, "monorail-sim: %s\n", written.error().message.c_str()), 2;
+    }
+    return 0;
+  }
+  options.seed = run_seed;
+  try {
+    dds::Participant participant(settings.value().domain_id, settings.value().dds_config);
+    dds::WaitSet waitset(participant);
+    signals.notify(waitset);
+    Sim sim(settings.value().crane_id, options, scenario.value(), participant);
+    const double final_m = sim.run(waitset);
+    spdlog::info("final chainage {:.4f} m", final_m);
+    if (!options.result_path.empty())
+      writeResult(options.result_path, settings.value().crane_id, sim, final_m);
+  } catch (const dds::DdsError& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,265 @@
+// monorail-sins: ImuBatch in, NavState out. Aligns while the crane stands, then runs the
+// compensated strapdown; after each update it waits for the fusion's NavCorrection of that
+// update (when a fusion is there) and takes it before the next, so the distributed navigation
+// computes what the offline one does. Bad samples are counted and skipped; short gaps are
+// bridged by holding the last sample, long ones start a new alignment.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "../common/service.hpp"
+#include "monorail/adapters/dds/convert.hpp"
+#include "monorail/adapters/track_files.hpp"
+#include "monorail/core/imu_sample_checker.hpp"
+#include "monorail/core/inertial_navigator.hpp"
+
+namespace monorail {
+namespace {
+
+struct SinsSettings {
+  service::ServiceSettings service;
+  service::NavigationSettings navigation;
+  double correction_timeout_s = 0.5;
+  int max_bridged_samples = 20;
+};
+
+core::Result<SinsSettings> readSettings(const service::Config& config) {
+  SinsSettings settings;
+  auto svc = service::readServiceSettings(config);
+  if (!svc) return svc.error();
+  settings.service = svc.value();
+  auto nav = service::readNavigationSettings(config);
+  if (!nav) return nav.error();
+  settings.navigation = nav.value();
+  service::Section s = config.section("sins");
+  settings.correction_timeout_s = s.number("correction_timeout_s", 0.5, 0.001, 10.0);
+  settings.max_bridged_samples = static_cast<int>(s.integer("max_bridged_samples", 20, 0, 1000));
+  if (auto done = s.finish(); !done) return done.error();
+  return settings;
+}
+
+class Sins {
+ public:
+  Sins(const SinsSettings& settings, const core::Geodetic& stand, dds::Participant& participant)
+      : settings_(settings),
+        stand_(stand),
+        imu_topic_(participant),
+        state_topic_(participant),
+        correction_topic_(participant),
+        imu_(participant, imu_topic_),
+        states_(participant, state_topic_),
+        corrections_(participant, correction_topic_),
+        correction_wait_(participant),
+        status_(participant, "monorail-sins", settings.service.crane_id) {
+    correction_wait_.attach(corrections_.handle());
+    restart();
+  }
+
+  dds_entity_t imuReader() const { return imu_.handle(); }
+  service::Status& status() { return status_; }
+
+  void onWake() {
+    imu_.updateStatus(status_.wire);
+    imu_.takeAll([&](const monorail_ImuBatch& batch, const dds_sample_info_t& info) {
+      if (info.valid_data) onBatch(batch);
+    });
+  }
+
+ private:
+  void restart() {
+    navigator_.emplace(settings_.navigation.navigator, stand_);
+    checker_ = core::ImuSampleChecker();
+    run_id_ = 0;
+    sequence_ = 0;
+    last_aligning_ns_ = 0;
+    fusion_answers_ = true;
+  }
+
+  void onBatch(const monorail_ImuBatch& batch) {
+    ++status_.samples_in;
+    if (std::string(batch.crane_id) != settings_.service.crane_id) return;
+    if (batch_sequence_ != 0 && batch.sequence_number != batch_sequence_ + 1) {
+      const auto missing =
+          batch.sequence_number > batch_sequence_ ? batch.sequence_number - batch_sequence_ - 1 : 0;
+      status_.samples_lost += missing;
+      status_.rejected("ImuBatch crane '" + settings_.service.crane_id + "': sequence " +
+                       std::to_string(batch.sequence_number) + " after " +
+                       std::to_string(batch_sequence_));
+    }
+    if (batch.sequence_number > batch_sequence_) batch_sequence_ = batch.sequence_number;
+    auto samples = dds::fromDds(batch);
+    if (!samples) return status_.rejected(samples.error().message);
+    for (const core::ImuSample& sample : samples.value()) onSample(sample, batch.sequence_number);
+    process();
+  }
+
+  void onSample(const core::ImuSample& sample, std::uint64_t sequence) {
+    const auto rejection = checker_.check(sample);
+    if (!rejection) return accept(sample);
+    const std::string at = "ImuBatch crane '" + settings_.service.crane_id + "' sequence " +
+                           std::to_string(sequence) + " t " + std::to_string(sample.t_ns) +
+                           " ns: " + core::toString(rejection->fault) + ": " + rejection->detail;
+    if (rejection->fault != core::ImuFault::kGap) return status_.rejected(at);
+    const std::int64_t period = *checker_.samplePeriod_ns();
+    const std::int64_t missing = (sample.t_ns - last_sample_.t_ns) / period - 1;
+    if (missing > settings_.max_bridged_samples) {
+      status_.error(at + ": too long to bridge, aligning anew");
+      restart();
+      accept(sample);
+      return;
+    }
+    // A short gap: the crane moved on meanwhile, so the lost samples are held at the last
+    // one, which keeps the compensation's uniform time base.
+    status_.samples_lost += static_cast<std::uint64_t>(missing);
+    for (std::int64_t i = 1; i <= missing; ++i) {
+      core::ImuSample held = last_sample_;
+      held.t_ns = last_sample_.t_ns + period;
+      static_cast<void>(checker_.check(held));
+      accept(held);
+    }
+    if (!checker_.check(sample)) accept(sample);
+  }
+
+  void accept(const core::ImuSample& sample) {
+    if (run_id_ == 0) run_id_ = static_cast<std::uint64_t>(sample.t_ns);
+    last_sample_ = sample;
+    navigator_->addImu(sample);
+  }
+
+  void process() {
+    for (;;) {
+      auto output = navigator_->next();
+      if (!output) {
+        status_.error(output.error().message);
+        return restart();
+      }
+      if (!output.value()) break;
+      ++sequence_;
+      publish(*output.value());
+      answer(sequence_);
+    }
+    if (!navigator_->aligned() && last_sample_.t_ns - last_aligning_ns_ >= 1'000'000'000) {
+      last_aligning_ns_ = last_sample_.t_ns;
+      monorail_NavState state;
+      dds::toDdsAligning(settings_.service.crane_id, run_id_, 0, last_sample_.t_ns, state);
+      write(state);
+    }
+  }
+
+  void publish(const core::InertialOutput& output) {
+    monorail_NavState state;
+    dds::toDds(settings_.service.crane_id, run_id_, sequence_, navigator_->samplePeriod_ns(),
+               output, navigator_->calibration(), covariance_storage_, state);
+    write(state);
+  }
+
+  void write(const monorail_NavState& state) {
+    if (const std::string failed = states_.write(state); !failed.empty()) {
+      return status_.error(failed);
+    }
+    ++status_.samples_out;
+  }
+
+  /// Waits for the correction of update `sequence` while a fusion is matched; after one that
+  /// did not come in time, goes on uncorrected until the fusion answers again.
+  void answer(std::uint64_t sequence) {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(settings_.correction_timeout_s);
+    for (;;) {
+      corrections_.updateStatus(correction_status_);
+      bool answered = false;
+      corrections_.takeAll([&](const monorail_NavCorrection& c, const dds_sample_info_t& info) {
+        if (!info.valid_data || std::string(c.crane_id) != settings_.service.crane_id ||
+            c.run_id != run_id_) {
+          return;
+        }
+        fusion_answers_ = true;
+        if (c.sequence_number != sequence) return;  // one that came too late
+        auto correction = dds::fromDds(c);
+        if (!correction) return status_.rejected(correction.error().message);
+        core::ImuCalibration calibration = navigator_->calibration();
+        calibration.gyro.bias = correction.value().calibration.gyro.bias;
+        calibration.accel.bias = correction.value().calibration.accel.bias;
+        navigator_->correct(correction.value().state, calibration);
+        answered = true;
+      });
+      if (answered || !fusion_answers_ || correction_status_.matched_endpoints == 0) return;
+      const auto left = deadline - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds(0)) {
+        status_.error("no NavCorrection for update " + std::to_string(sequence) + " within " +
+                      std::to_string(settings_.correction_timeout_s) +
+                      " s: going on uncorrected until the fusion answers");
+        fusion_answers_ = false;
+        return;
+      }
+      correction_wait_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+    }
+  }
+
+  SinsSettings settings_;
+  core::Geodetic stand_;
+  dds::Topic<monorail_ImuBatch> imu_topic_;
+  dds::Topic<monorail_NavState> state_topic_;
+  dds::Topic<monorail_NavCorrection> correction_topic_;
+  dds::Reader<monorail_ImuBatch> imu_;
+  dds::Writer<monorail_NavState> states_;
+  dds::Reader<monorail_NavCorrection> corrections_;
+  dds::WaitSet correction_wait_;
+  service::Status status_;
+  std::optional<core::InertialNavigator> navigator_;
+  core::ImuSampleChecker checker_;
+  core::ImuSample last_sample_;
+  std::vector<double> covariance_storage_;
+  std::uint64_t run_id_ = 0;
+  std::uint64_t sequence_ = 0;
+  std::uint64_t batch_sequence_ = 0;
+  std::int64_t last_aligning_ns_ = 0;
+  dds::StatusCounts correction_status_;  ///< of the corrections reader: is a fusion there
+  bool fusion_answers_ = true;
+};
+
+}  // namespace
+}  // namespace monorail
+
+int main(int argc, char** argv) {
+  using namespace monorail;
+  dds::ShutdownSignals signals;
+  CLI::App app{"monorail-sins: the compensated strapdown of one crane"};
+  std::string config_path;
+  std::string crane_id;
+  app.add_option("--config", config_path, "configuration file (TOML)")->required();
+  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
+  CLI11_PARSE(app, argc, argv);
+  auto config = service::Config::load(config_path);
+  if (!config)
+    return std::fprintf(stderr, "monorail-sins: %s\n", config.error().message.c_str()), 2;
+  auto settings = readSettings(config.value());
+  if (!settings) {
+    std::fprintf(stderr, "monorail-sins: %s: %s\n", config_path.c_str(),
+                 settings.error().message.c_str());
+    return 2;
+  }
+  if (!crane_id.empty()) settings.value().service.crane_id = crane_id;
+  service::setUpLogging("monorail-sins", settings.value().service.log_level);
+  auto map = adapters::loadTrackMap(settings.value().navigation.track_csv,
+                                    settings.value().navigation.tags_csv);
+  if (!map) return std::fprintf(stderr, "monorail-sins: %s\n", map.error().message.c_str()), 2;
+  const core::TrackNavigatorConfig& nav = settings.value().navigation.navigator;
+  const core::Geodetic stand = map.value().position(nav.init_chainage_m, 0.0, -nav.hang_m);
+  spdlog::info("crane '{}', configuration {}:\n{}", settings.value().service.crane_id, config_path,
+               config.value().text());
+  try {
+    dds::Participant participant(settings.value().service.domain_id,
+                                 settings.value().service.dds_config);
+    Sins sins(settings.value(), stand, participant);
+    dds::WaitSet waitset(participant);
+    waitset.attach(sins.imuReader());
+    signals.notify(waitset);
+    service::runLoop(waitset, sins.status(), [&](const auto&) { sins.onWake(); });
+  } catch (const dds::DdsError& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+  spdlog::info("stopped");
+  return 0;
+}

@@ -1,0 +1,181 @@
+// monorail-stop-advisor: FusedPose and StopTarget in, StopAdvisory out. One advisory per pose;
+// when poses stop coming (the fusion or the SINS died or stalled) it advises standing still,
+// every 100 ms, until they return.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+
+#include "../common/service.hpp"
+#include "monorail/adapters/dds/convert.hpp"
+#include "monorail/adapters/track_files.hpp"
+#include "monorail/core/stop_advisor.hpp"
+
+namespace monorail {
+namespace {
+
+class Advisor {
+ public:
+  Advisor(const service::ServiceSettings& service, const core::TrackMap& map,
+          const core::StopAdvisorConfig& config, double pose_timeout_s,
+          dds::Participant& participant)
+      : crane_id_(service.crane_id),
+        advisor_(map, config),
+        pose_timeout_(pose_timeout_s),
+        pose_topic_(participant),
+        target_topic_(participant),
+        advisory_topic_(participant),
+        poses_(participant, pose_topic_),
+        targets_(participant, target_topic_),
+        advisories_(participant, advisory_topic_),
+        status_(participant, "monorail-stop-advisor", service.crane_id) {}
+
+  void attach(dds::WaitSet& waitset) {
+    waitset.attach(poses_.handle());
+    waitset.attach(targets_.handle());
+  }
+  service::Status& status() { return status_; }
+
+  void onWake() {
+    poses_.updateStatus(status_.wire);
+    targets_.updateStatus(status_.wire);
+    targets_.takeAll([&](const monorail_StopTarget& target, const dds_sample_info_t& info) {
+      if (std::string(target.crane_id) != crane_id_) return;
+      ++status_.samples_in;
+      if (!info.valid_data) {
+        if (info.instance_state != DDS_IST_ALIVE && std::string(target.target_id) == target_id_) {
+          spdlog::info("target '{}' cancelled", target_id_);
+          advisor_.cancelTarget();
+          target_id_.clear();
+        }
+        return;
+      }
+      auto converted = dds::fromDds(target);
+      if (!converted) return status_.rejected(converted.error().message);
+      spdlog::info("target '{}' at {:.3f} m, tolerance {:.3f} m", converted.value().id,
+                   converted.value().chainage_m, converted.value().tolerance_m);
+      target_id_ = converted.value().id;
+      advisor_.setTarget(converted.value());
+    });
+    poses_.takeAll([&](const monorail_FusedPose& pose, const dds_sample_info_t& info) {
+      if (!info.valid_data || std::string(pose.crane_id) != crane_id_) return;
+      ++status_.samples_in;
+      auto state = dds::fromDds(pose);
+      if (!state) return status_.rejected(state.error().message);
+      last_pose_ = std::chrono::steady_clock::now();
+      last_pose_ns_ = state.value().t_ns;
+      if (state.value().status == core::NavigationStatus::kAligning) return;
+      publish(advisor_.advise(state.value()));
+    });
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_pose_ > pose_timeout_ && now - last_safe_ >= std::chrono::milliseconds(100)) {
+      last_safe_ = now;
+      if (!without_pose_)
+        spdlog::warn("no FusedPose for {} s: advising to stand", pose_timeout_.count());
+      without_pose_ = true;
+      publish(advisor_.withoutPose(last_pose_ns_));
+      return;
+    }
+  }
+
+ private:
+  void publish(const core::StopAdvisory& advisory) {
+    if (advisory.phase != core::StopPhase::kNoPose && without_pose_) {
+      spdlog::info("poses are back");
+      without_pose_ = false;
+    }
+    if (advisory.phase != last_phase_) {
+      spdlog::info("{}: {:.3f} m to go, advised {:.2f} m/s, confidence {:.3f}",
+                   core::toString(advisory.phase), advisory.distance_to_go_m,
+                   advisory.advised_speed_mps, advisory.confidence);
+      last_phase_ = advisory.phase;
+    }
+    monorail_StopAdvisory sample;
+    dds::toDds(crane_id_, advisory, sample);
+    if (const std::string failed = advisories_.write(sample); !failed.empty()) {
+      return status_.error(failed);
+    }
+    ++status_.samples_out;
+  }
+
+  std::string crane_id_;
+  core::StopAdvisor advisor_;
+  std::chrono::duration<double> pose_timeout_;
+  dds::Topic<monorail_FusedPose> pose_topic_;
+  dds::Topic<monorail_StopTarget> target_topic_;
+  dds::Topic<monorail_StopAdvisory> advisory_topic_;
+  dds::Reader<monorail_FusedPose> poses_;
+  dds::Reader<monorail_StopTarget> targets_;
+  dds::Writer<monorail_StopAdvisory> advisories_;
+  service::Status status_;
+  std::string target_id_;
+  std::chrono::steady_clock::time_point last_pose_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_safe_{};
+  std::int64_t last_pose_ns_ = 0;
+  bool without_pose_ = false;
+  core::StopPhase last_phase_ = core::StopPhase::kIdle;
+};
+
+core::Result<core::StopAdvisorConfig> readAdvisorConfig(const service::Config& config,
+                                                        double& pose_timeout_s) {
+  service::Section s = config.section("advisor");
+  core::StopAdvisorConfig c;
+  c.cruise_speed_mps = s.number("cruise_speed_mps", c.cruise_speed_mps, 0.01, 10);
+  c.creep_speed_mps = s.number("creep_speed_mps", c.creep_speed_mps, 0.01, 1);
+  c.braking_mps2 = s.number("braking_mps2", c.braking_mps2, 0.01, 5);
+  c.reaction_delay_s = s.number("reaction_delay_s", c.reaction_delay_s, 0, 10);
+  pose_timeout_s = s.number("pose_timeout_s", 0.5, 0.05, 10);
+  if (auto done = s.finish(); !done) return done.error();
+  if (auto valid = core::validate(c); !valid)
+    return core::Error{"advisor." + valid.error().message};
+  return c;
+}
+
+}  // namespace
+}  // namespace monorail
+
+int main(int argc, char** argv) {
+  using namespace monorail;
+  dds::ShutdownSignals signals;
+  CLI::App app{"monorail-stop-advisor: the parking-stop advisory of one crane"};
+  std::string config_path;
+  std::string crane_id;
+  app.add_option("--config", config_path, "configuration file (TOML)")->required();
+  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
+  CLI11_PARSE(app, argc, argv);
+  auto config = service::Config::load(config_path);
+  if (!config)
+    return std::fprintf(stderr, "monorail-stop-advisor: %s\n", config.error().message.c_str()), 2;
+  auto settings = service::readServiceSettings(config.value());
+  auto navigation = service::readNavigationSettings(config.value());
+  double pose_timeout_s = 0.5;
+  auto advisor_config = readAdvisorConfig(config.value(), pose_timeout_s);
+  if (!settings || !navigation || !advisor_config) {
+    std::fprintf(stderr, "monorail-stop-advisor: %s: %s\n", config_path.c_str(),
+                 (!settings     ? settings.error()
+                  : !navigation ? navigation.error()
+                                : advisor_config.error())
+                     .message.c_str());
+    return 2;
+  }
+  if (!crane_id.empty()) settings.value().crane_id = crane_id;
+  service::setUpLogging("monorail-stop-advisor", settings.value().log_level);
+  auto map = adapters::loadTrackMap(navigation.value().track_csv, navigation.value().tags_csv);
+  if (!map)
+    return std::fprintf(stderr, "monorail-stop-advisor: %s\n", map.error().message.c_str()), 2;
+  spdlog::info("crane '{}', configuration {}:\n{}", settings.value().crane_id, config_path,
+               config.value().text());
+  try {
+    dds::Participant participant(settings.value().domain_id, settings.value().dds_config);
+    Advisor advisor(settings.value(), map.value(), advisor_config.value(), pose_timeout_s,
+                    participant);
+    dds::WaitSet waitset(participant);
+    advisor.attach(waitset);
+    signals.notify(waitset);
+    service::runLoop(waitset, advisor.status(), [&](const auto&) { advisor.onWake(); });
+  } catch (const dds::DdsError& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+  spdlog::info("stopped");
+  return 0;
+}
