@@ -26,5 +26,7 @@ add_library(monorail_dds
   src/dds/qos.cpp
   src/dds/waitset.cpp
 )
-target_include_directories(monorail_dds PUBLIC include)
-target_link_libraries(monorail_dds PUBLIC monorail_core monorail_idl CycloneDDS::ddsc)
+# The generated types' source goes into this library once (idlc_generate's target carries it
+# as an interface source, which every consumer would compile again); their header is public.
+target_include_directories(monorail_dds PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(monorail_dds PUBLIC monorail_core CycloneDDS::ddsc PRIVATE monorail_idl)

@@ -5,5 +5,5 @@ add_subdirectory(common)
 # The DDS services, each its own executable (issue 5). CLI11 only in their main.cpp.
 foreach(service sins rfid-fusion stop-advisor sim dispatch)
   add_executable(monorail-${service} ${service}/main.cpp)
-  target_link_libraries(monorail-${service} PRIVATE monorail_service CLI11::CLI11)
+  target_link_libraries(monorail-${service} PRIVATE monorail_service)
 endforeach()

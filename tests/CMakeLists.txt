@@ -46,6 +46,9 @@ if(MONORAIL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(strapdown_bench bench/strapdown_bench.cpp)
   target_link_libraries(strapdown_bench PRIVATE monorail_core benchmark::benchmark)
+  # The services' end-to-end latency, listening beside them (tests/bench/dds-bench).
+  add_executable(monorail-latency bench/dds_latency.cpp)
+  target_link_libraries(monorail-latency PRIVATE monorail_service)
 endif()
 
 # Keeps the benchmark building and running; it asserts nothing about time (see tests/bench/run).

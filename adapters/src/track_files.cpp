@@ -121,4 +121,30 @@ core::Result<core::TrackMap> loadTrackMap(const std::string& track_path,
   return map;
 }
 
+core::Result<core::Success> writeTrackMap(const std::string& track_path,
+                                          const std::string& tags_path,
+                                          const std::vector<core::TrackVertex>& vertices,
+                                          const std::vector<core::SurveyedTag>& tags) {
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  auto track = CsvFileWriter::create(track_path, kTrackCsvHeader);
+  if (!track) return track.error();
+  for (const core::TrackVertex& vertex : vertices) {
+    std::string& row = track.value()->row();
+    appendDouble(row, vertex.chainage_m);
+    appendFields(row, {vertex.position.lat_rad * kDegPerRad, vertex.position.lon_rad * kDegPerRad,
+                       vertex.position.h_m});
+    track.value()->endRow();
+  }
+  if (auto closed = track.value()->close(); !closed) return closed;
+  auto tag_file = CsvFileWriter::create(tags_path, kTagsWithSigmaCsvHeader);
+  if (!tag_file) return tag_file.error();
+  for (const core::SurveyedTag& tag : tags) {
+    std::string& row = tag_file.value()->row();
+    row += tag.epc;
+    appendFields(row, {tag.chainage_m, tag.sigma_m});
+    tag_file.value()->endRow();
+  }
+  return tag_file.value()->close();
+}
+
 }  // namespace monorail::adapters

@@ -30,6 +30,7 @@ Result<std::optional<InertialOutput>> InertialNavigator::next() {
     last_update_ns_ = update->state.t_ns;
     InertialUpdate out;
     out.state = update->state;
+    out.input_t_ns = sample.t_ns;
     out.dt_s = dt_s;
     out.f_n = update->state.q_nb * update->increment.velocityIncrement() / dt_s;
     out.stillness = stillness();

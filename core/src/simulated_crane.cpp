@@ -89,13 +89,17 @@ std::vector<TrackVertex> SimulatedCrane::surveyedVertices() const {
   return surveyTrack(devices_->geometry);
 }
 
-TrackMap SimulatedCrane::surveyedMap() const {
+std::vector<SurveyedTag> SimulatedCrane::surveyedTags() const {
   std::vector<SurveyedTag> surveyed;
   for (const Tag& tag : tags_) {
     surveyed.push_back(
         {tag.epc, tag.surveyed_chainage_m, std::max(scenario_.tags.survey_sigma_m, 1e-3)});
   }
-  return std::move(TrackMap::build(surveyedVertices(), std::move(surveyed))).value();
+  return surveyed;
+}
+
+TrackMap SimulatedCrane::surveyedMap() const {
+  return std::move(TrackMap::build(surveyedVertices(), surveyedTags())).value();
 }
 
 double SimulatedCrane::trackLength_m() const {

@@ -67,15 +67,26 @@ Result<Success> validate(const StopTrialConfig& c) {
   return Success{};
 }
 
+std::uint64_t trialRunSeed(std::uint64_t seed, int run) {
+  return streamSeed(seed, 1000 + static_cast<std::uint64_t>(run));
+}
+
+StopTarget trialTarget(const StopTrialConfig& config, std::uint64_t seed, int run) {
+  const std::uint64_t run_seed = trialRunSeed(seed, run);
+  const double length = TrackGeometry(config.scenario.track).length_m();
+  const std::vector<Tag> tags =
+      layTags(config.scenario.tags, length,
+              streamSeed(run_seed, static_cast<std::uint64_t>(CraneStream::kSurvey)));
+  return drawTarget(config, tags, config.scenario.motion.start_chainage_m, length,
+                    streamSeed(run_seed, static_cast<std::uint64_t>(CraneStream::kTarget)));
+}
+
 StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run) {
-  const std::uint64_t run_seed = streamSeed(seed, 1000 + static_cast<std::uint64_t>(run));
   const SimulationScenario& scenario = config.scenario;
-  SimulatedCrane crane(scenario, config.driver, run_seed);
+  SimulatedCrane crane(scenario, config.driver, trialRunSeed(seed, run));
   const TrackMap map = crane.surveyedMap();
   const double start_m = scenario.motion.start_chainage_m;
-  const StopTarget target =
-      drawTarget(config, crane.tags(), start_m, crane.trackLength_m(),
-                 streamSeed(run_seed, static_cast<std::uint64_t>(CraneStream::kTarget)));
+  const StopTarget target = trialTarget(config, seed, run);
 
   TrackNavigatorConfig navigator_config = config.navigator;
   navigator_config.init_chainage_m = start_m;
@@ -174,6 +185,7 @@ StopTrialSummary runStopTrial(const StopTrialConfig& config, std::uint64_t seed,
   double nees = 0.0;
   for (const StopRunResult& r : results) {
     summary.stop_errors_m.push_back(r.stop_error_m);
+    summary.targets_m.push_back(r.target_m);
     along.insert(along.end(), r.along_track_errors_m.begin(), r.along_track_errors_m.end());
     nees += r.nees_sum;
     summary.false_in_tolerance_claims += r.false_claim ? 1 : 0;

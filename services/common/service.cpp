@@ -1,6 +1,7 @@
 #include "service.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <toml++/toml.h>
 
 #include <filesystem>
 #include <sstream>
@@ -9,65 +10,81 @@
 
 namespace monorail::service {
 
-const toml::node* Section::node(const std::string& key) {
+struct TomlDocument {
+  toml::table table;
+  const toml::table* section(const std::string& name) const { return table[name].as_table(); }
+};
+
+/// nullopt: the key is absent; an empty inner value: present but of another type.
+template <typename T>
+std::optional<std::optional<T>> Section::value(const std::string& key) {
   known_.insert(key);
-  return table_ == nullptr ? nullptr : table_->get(key);
+  const toml::table* table = document_->section(name_);
+  const toml::node* node = table == nullptr ? nullptr : table->get(key);
+  if (node == nullptr) return std::nullopt;
+  if constexpr (std::is_same_v<T, double>) {
+    if (!node->is_number()) return std::optional<T>{};
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
+    if (!node->is_integer()) return std::optional<T>{};
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (!node->is_string()) return std::optional<T>{};
+  } else {
+    if (!node->is_boolean()) return std::optional<T>{};
+  }
+  return std::optional<T>{node->value<T>()};
 }
 
 double Section::number(const std::string& key, double fallback, double min, double max) {
-  const toml::node* n = node(key);
-  if (n == nullptr) return fallback;
-  const std::optional<double> value = n->value<double>();
-  if (!value || !(*value >= min && *value <= max)) {
+  const auto value = this->value<double>(key);
+  if (!value) return fallback;
+  if (!*value || !(**value >= min && **value <= max)) {
     if (!error_) {
       error_ = name_ + "." + key + ": expected a number in [" + std::to_string(min) + ", " +
                std::to_string(max) + "]";
     }
     return fallback;
   }
-  return *value;
+  return **value;
 }
 
 std::int64_t Section::integer(const std::string& key, std::int64_t fallback, std::int64_t min,
                               std::int64_t max) {
-  const toml::node* n = node(key);
-  if (n == nullptr) return fallback;
-  const std::optional<std::int64_t> value =
-      n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
-  if (!value || *value < min || *value > max) {
+  const auto value = this->value<std::int64_t>(key);
+  if (!value) return fallback;
+  if (!*value || **value < min || **value > max) {
     if (!error_) {
       error_ = name_ + "." + key + ": expected an integer in [" + std::to_string(min) + ", " +
                std::to_string(max) + "]";
     }
     return fallback;
   }
-  return *value;
+  return **value;
 }
 
 std::string Section::text(const std::string& key, const std::string& fallback) {
-  const toml::node* n = node(key);
-  if (n == nullptr) return fallback;
-  if (!n->is_string()) {
+  const auto value = this->value<std::string>(key);
+  if (!value) return fallback;
+  if (!*value) {
     if (!error_) error_ = name_ + "." + key + ": expected a string";
     return fallback;
   }
-  return *n->value<std::string>();
+  return **value;
 }
 
 bool Section::flag(const std::string& key, bool fallback) {
-  const toml::node* n = node(key);
-  if (n == nullptr) return fallback;
-  if (!n->is_boolean()) {
+  const auto value = this->value<bool>(key);
+  if (!value) return fallback;
+  if (!*value) {
     if (!error_) error_ = name_ + "." + key + ": expected true or false";
     return fallback;
   }
-  return *n->value<bool>();
+  return **value;
 }
 
 core::Result<core::Success> Section::finish() const {
   if (error_) return core::Error{*error_};
-  if (table_ != nullptr) {
-    for (const auto& [key, value] : *table_) {
+  if (const toml::table* table = document_->section(name_)) {
+    for (const auto& [key, value] : *table) {
       if (known_.count(std::string(key.str())) == 0) {
         return core::Error{name_ + "." + std::string(key.str()) + ": unknown key"};
       }
@@ -80,7 +97,7 @@ core::Result<Config> Config::load(const std::string& path) {
   try {
     Config config;
     config.path_ = path;
-    config.table_ = toml::parse_file(path);
+    config.document_ = std::make_shared<const TomlDocument>(TomlDocument{toml::parse_file(path)});
     return config;
   } catch (const toml::parse_error& e) {
     std::ostringstream where;
@@ -91,7 +108,7 @@ core::Result<Config> Config::load(const std::string& path) {
 }
 
 Section Config::section(const std::string& name) const {
-  return Section(table_[name].as_table(), name);
+  return Section(document_, name);
 }
 
 std::string Config::resolve(const std::string& path) const {
@@ -101,7 +118,7 @@ std::string Config::resolve(const std::string& path) const {
 
 std::string Config::text() const {
   std::ostringstream out;
-  out << toml::toml_formatter(table_);
+  out << toml::toml_formatter(document_->table);
   return out.str();
 }
 

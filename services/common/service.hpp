@@ -3,7 +3,6 @@
 // once), logging, the DDS participant and waitset with shutdown on SIGINT and SIGTERM, and the
 // ServiceStatus heartbeat with its counters.
 #include <spdlog/spdlog.h>
-#include <toml++/toml.h>
 
 #include <chrono>
 #include <cstdint>
@@ -19,10 +18,14 @@
 
 namespace monorail::service {
 
+/// The parsed file (toml++), kept out of this header: toml++ is a heavy header.
+struct TomlDocument;
+
 /// Reads one section of the configuration, and fails on keys it was not asked for.
 class Section {
  public:
-  Section(const toml::table* table, std::string name) : table_(table), name_(std::move(name)) {}
+  Section(std::shared_ptr<const TomlDocument> document, std::string name)
+      : document_(std::move(document)), name_(std::move(name)) {}
   double number(const std::string& key, double fallback, double min, double max);
   std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t min,
                        std::int64_t max);
@@ -32,8 +35,10 @@ class Section {
   core::Result<core::Success> finish() const;
 
  private:
-  const toml::node* node(const std::string& key);
-  const toml::table* table_;
+  /// The key's value as TOML text, or nullopt when the key is absent.
+  template <typename T>
+  std::optional<std::optional<T>> value(const std::string& key);
+  std::shared_ptr<const TomlDocument> document_;
   std::string name_;
   std::set<std::string> known_;
   std::optional<std::string> error_;
@@ -50,7 +55,7 @@ class Config {
 
  private:
   std::string path_;
-  toml::table table_;
+  std::shared_ptr<const TomlDocument> document_;
 };
 
 struct ServiceSettings {

@@ -35,6 +35,7 @@ std::string summaryJson(const StopTrialOptions& options, const core::StopTrialSu
   };
   field("runs", std::to_string(s.stop_errors_m.size()));
   field("seed", std::to_string(options.seed));
+  field("target_m", jsonList(s.targets_m));
   field("stop_error_m", jsonList(s.stop_errors_m));
   field("stop_error_p95_m", jsonNumber(s.stop_error_p95_m));
   field("along_track_error_p95_m", jsonNumber(s.along_track_error_p95_m));

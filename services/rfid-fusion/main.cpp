@@ -5,9 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "../common/service.hpp"
+#include "../common/startup.hpp"
 #include "monorail/adapters/dds/convert.hpp"
-#include "monorail/adapters/track_files.hpp"
 #include "monorail/core/track_fusion.hpp"
 
 namespace monorail {
@@ -77,7 +76,7 @@ class Fusion {
     }
     sequence_ = state.sequence_number;
     send(fusion_.update(*output.value().update));
-    publishPose();
+    publishPose(output.value().update->input_t_ns);
     publishFixes();
   }
 
@@ -95,7 +94,7 @@ class Fusion {
     spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_,
                  chainage, sigma);
     send(fusion_.start(alignment, state.sample_period_ns, chainage, sigma));
-    publishPose();
+    publishPose(state.input_t_ns);
   }
 
   void send(const core::NavigationCorrection& correction) {
@@ -104,9 +103,9 @@ class Fusion {
     write(corrections_, sample);
   }
 
-  void publishPose() {
+  void publishPose(std::int64_t input_t_ns) {
     monorail_FusedPose pose;
-    dds::toDds(crane_id_, fusion_.latest(), pose);
+    dds::toDds(crane_id_, fusion_.latest(), input_t_ns, pose);
     write(poses_, pose);
   }
 
@@ -159,41 +158,18 @@ class Fusion {
 
 int main(int argc, char** argv) {
   using namespace monorail;
-  dds::ShutdownSignals signals;
-  CLI::App app{"monorail-rfid-fusion: the track-constrained fusion of one crane"};
-  std::string config_path;
-  std::string crane_id;
-  app.add_option("--config", config_path, "configuration file (TOML)")->required();
-  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
-  CLI11_PARSE(app, argc, argv);
-  auto config = service::Config::load(config_path);
-  if (!config)
-    return std::fprintf(stderr, "monorail-rfid-fusion: %s\n", config.error().message.c_str()), 2;
-  auto settings = service::readServiceSettings(config.value());
-  auto navigation = service::readNavigationSettings(config.value());
-  if (!settings || !navigation) {
-    std::fprintf(stderr, "monorail-rfid-fusion: %s: %s\n", config_path.c_str(),
-                 (!settings ? settings.error() : navigation.error()).message.c_str());
-    return 2;
-  }
-  if (!crane_id.empty()) settings.value().crane_id = crane_id;
-  service::setUpLogging("monorail-rfid-fusion", settings.value().log_level);
-  auto map = adapters::loadTrackMap(navigation.value().track_csv, navigation.value().tags_csv);
-  if (!map)
-    return std::fprintf(stderr, "monorail-rfid-fusion: %s\n", map.error().message.c_str()), 2;
-  spdlog::info("crane '{}', configuration {}:\n{}", settings.value().crane_id, config_path,
-               config.value().text());
-  try {
-    dds::Participant participant(settings.value().domain_id, settings.value().dds_config);
-    Fusion fusion(settings.value(), navigation.value(), map.value(), participant);
+  service::Startup startup("monorail-rfid-fusion", "the track-constrained fusion of one crane");
+  if (!startup.start(argc, argv)) return startup.exitCode();
+  auto navigation = service::readNavigationSettings(startup.config());
+  if (!navigation) return startup.fail(navigation.error().message);
+  auto map = service::loadMap(navigation.value());
+  if (!map) return startup.fail(map.error().message);
+  startup.announce();
+  return startup.run([&](dds::Participant& participant) {
+    Fusion fusion(startup.settings(), navigation.value(), map.value(), participant);
     dds::WaitSet waitset(participant);
     fusion.attach(waitset);
-    signals.notify(waitset);
+    startup.signals().notify(waitset);
     service::runLoop(waitset, fusion.status(), [&](const auto&) { fusion.onWake(); });
-  } catch (const dds::DdsError& e) {
-    spdlog::critical("{}", e.what());
-    return 1;
-  }
-  spdlog::info("stopped");
-  return 0;
+  });
 }

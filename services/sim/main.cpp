@@ -3,17 +3,16 @@
 // times real time, and drives as crane control would on the StopAdvisory it receives. It
 // judges the navigation against its truth as it goes, and when the crane has stood still at
 // the end of a stop it writes the result and ends.
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <thread>
 
-#include "../common/service.hpp"
+#include "../common/startup.hpp"
 #include "monorail/adapters/dds/convert.hpp"
 #include "monorail/adapters/scenario_file.hpp"
-#include "monorail/adapters/simulation_csv.hpp"
+#include "monorail/adapters/track_files.hpp"
 #include "monorail/core/simulated_crane.hpp"
 #include "monorail/core/stop_trial.hpp"
 
@@ -23,6 +22,7 @@ namespace {
 struct SimOptions {
   std::string scenario_path;
   std::uint64_t seed = 1;
+  int run = 0;
   double rate = 1.0;
   int batch = 1;
   double max_seconds = 1200.0;
@@ -218,17 +218,6 @@ class Sim {
   std::set<std::string> missed_reported_;
 };
 
-core::Result<core::Success> writeSurvey(const core::SimulatedCrane& crane,
-                                        const std::string& folder) {
-  auto sink = adapters::SimulationCsvSink::create(folder);
-  if (!sink) return sink.error();
-  for (const core::TrackVertex& vertex : crane.surveyedVertices()) {
-    sink.value()->trackVertex(vertex.chainage_m, vertex.position);
-  }
-  for (const core::Tag& tag : crane.tags()) sink.value()->tag(tag);
-  return sink.value()->close();
-}
-
 void writeResult(const std::string& path, const std::string& crane_id, const Sim& sim,
                  double final_m) {
   const Evaluation& e = sim.evaluation();
@@ -257,16 +246,14 @@ void writeResult(const std::string& path, const std::string& crane_id, const Sim
 
 int main(int argc, char** argv) {
   using namespace monorail;
-  dds::ShutdownSignals signals;
-  CLI::App app{"monorail-sim: a simulated crane with its IMU and RFID reader"};
-  std::string config_path;
-  std::string crane_id;
-  std::string survey_out;
+  service::Startup startup("monorail-sim", "a simulated crane with its IMU and RFID reader");
   SimOptions options;
-  app.add_option("--config", config_path, "configuration file (TOML)")->required();
-  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
+  std::string survey_out;
+  CLI::App& app = startup.app();
   app.add_option("--scenario", options.scenario_path, "scenario file (TOML)")->required();
-  app.add_option("--seed", options.seed, "the run's seed: track, devices, survey");
+  app.add_option("--seed", options.seed, "seed of the trial: track, devices, survey");
+  app.add_option("--run", options.run, "index of the run in the trial")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--rate", options.rate, "simulated seconds per second")
       ->check(CLI::Range(0.01, 1000.0));
   app.add_option("--batch", options.batch, "IMU samples per ImuBatch")->check(CLI::Range(1, 64));
@@ -275,41 +262,26 @@ int main(int argc, char** argv) {
   app.add_option("--result", options.result_path, "the stop's result (JSON)");
   app.add_option("--survey-out", survey_out,
                  "write track.csv and tags.csv of the run here, and end");
-  CLI11_PARSE(app, argc, argv);
-  auto config = service::Config::load(config_path);
-  if (!config) return std::fprintf(stderr, "monorail-sim: %s\n", config.error().message.c_str()), 2;
-  auto settings = service::readServiceSettings(config.value());
-  if (!settings) {
-    std::fprintf(stderr, "monorail-sim: %s: %s\n", config_path.c_str(),
-                 settings.error().message.c_str());
-    return 2;
-  }
-  if (!crane_id.empty()) settings.value().crane_id = crane_id;
+  if (!startup.start(argc, argv)) return startup.exitCode();
   auto scenario = adapters::loadScenario(options.scenario_path);
-  if (!scenario)
-    return std::fprintf(stderr, "monorail-sim: %s\n", scenario.error().message.c_str()), 2;
-  service::setUpLogging("monorail-sim", settings.value().log_level);
-  const std::uint64_t run_seed = core::streamSeed(options.seed, 1000);
+  if (!scenario) return startup.fail(scenario.error().message);
+  // The crane of run R of `monorail stop-trial --seed S`.
+  options.seed = core::trialRunSeed(options.seed, options.run);
   if (!survey_out.empty()) {
-    const core::SimulatedCrane crane(scenario.value(), core::DriverModelConfig{}, run_seed);
-    if (auto written = writeSurvey(crane, survey_out); !written) {
-      return std::fprintf(stderr, "monorail-sim: %s\n", written.error().message.c_str()), 2;
-    }
-    return 0;
+    const core::SimulatedCrane crane(scenario.value(), core::DriverModelConfig{}, options.seed);
+    const auto written =
+        adapters::writeTrackMap(survey_out + "/track.csv", survey_out + "/tags.csv",
+                                crane.surveyedVertices(), crane.surveyedTags());
+    return written ? 0 : startup.fail(written.error().message);
   }
-  options.seed = run_seed;
-  try {
-    dds::Participant participant(settings.value().domain_id, settings.value().dds_config);
+  return startup.run([&](dds::Participant& participant) {
     dds::WaitSet waitset(participant);
-    signals.notify(waitset);
-    Sim sim(settings.value().crane_id, options, scenario.value(), participant);
+    startup.signals().notify(waitset);
+    Sim sim(startup.settings().crane_id, options, scenario.value(), participant);
     const double final_m = sim.run(waitset);
     spdlog::info("final chainage {:.4f} m", final_m);
-    if (!options.result_path.empty())
-      writeResult(options.result_path, settings.value().crane_id, sim, final_m);
-  } catch (const dds::DdsError& e) {
-    spdlog::critical("{}", e.what());
-    return 1;
-  }
-  return 0;
+    if (!options.result_path.empty()) {
+      writeResult(options.result_path, startup.settings().crane_id, sim, final_m);
+    }
+  });
 }

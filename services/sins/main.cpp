@@ -7,9 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../common/service.hpp"
+#include "../common/startup.hpp"
 #include "monorail/adapters/dds/convert.hpp"
-#include "monorail/adapters/track_files.hpp"
 #include "monorail/core/imu_sample_checker.hpp"
 #include "monorail/core/inertial_navigator.hpp"
 
@@ -23,15 +22,13 @@ struct SinsSettings {
   int max_bridged_samples = 20;
 };
 
-core::Result<SinsSettings> readSettings(const service::Config& config) {
+core::Result<SinsSettings> readSettings(const service::Startup& startup) {
   SinsSettings settings;
-  auto svc = service::readServiceSettings(config);
-  if (!svc) return svc.error();
-  settings.service = svc.value();
-  auto nav = service::readNavigationSettings(config);
+  settings.service = startup.settings();
+  auto nav = service::readNavigationSettings(startup.config());
   if (!nav) return nav.error();
   settings.navigation = nav.value();
-  service::Section s = config.section("sins");
+  service::Section s = startup.config().section("sins");
   settings.correction_timeout_s = s.number("correction_timeout_s", 0.5, 0.001, 10.0);
   settings.max_bridged_samples = static_cast<int>(s.integer("max_bridged_samples", 20, 0, 1000));
   if (auto done = s.finish(); !done) return done.error();
@@ -223,43 +220,20 @@ class Sins {
 
 int main(int argc, char** argv) {
   using namespace monorail;
-  dds::ShutdownSignals signals;
-  CLI::App app{"monorail-sins: the compensated strapdown of one crane"};
-  std::string config_path;
-  std::string crane_id;
-  app.add_option("--config", config_path, "configuration file (TOML)")->required();
-  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
-  CLI11_PARSE(app, argc, argv);
-  auto config = service::Config::load(config_path);
-  if (!config)
-    return std::fprintf(stderr, "monorail-sins: %s\n", config.error().message.c_str()), 2;
-  auto settings = readSettings(config.value());
-  if (!settings) {
-    std::fprintf(stderr, "monorail-sins: %s: %s\n", config_path.c_str(),
-                 settings.error().message.c_str());
-    return 2;
-  }
-  if (!crane_id.empty()) settings.value().service.crane_id = crane_id;
-  service::setUpLogging("monorail-sins", settings.value().service.log_level);
-  auto map = adapters::loadTrackMap(settings.value().navigation.track_csv,
-                                    settings.value().navigation.tags_csv);
-  if (!map) return std::fprintf(stderr, "monorail-sins: %s\n", map.error().message.c_str()), 2;
+  service::Startup startup("monorail-sins", "the compensated strapdown of one crane");
+  if (!startup.start(argc, argv)) return startup.exitCode();
+  auto settings = readSettings(startup);
+  if (!settings) return startup.fail(settings.error().message);
+  auto map = service::loadMap(settings.value().navigation);
+  if (!map) return startup.fail(map.error().message);
   const core::TrackNavigatorConfig& nav = settings.value().navigation.navigator;
   const core::Geodetic stand = map.value().position(nav.init_chainage_m, 0.0, -nav.hang_m);
-  spdlog::info("crane '{}', configuration {}:\n{}", settings.value().service.crane_id, config_path,
-               config.value().text());
-  try {
-    dds::Participant participant(settings.value().service.domain_id,
-                                 settings.value().service.dds_config);
+  startup.announce();
+  return startup.run([&](dds::Participant& participant) {
     Sins sins(settings.value(), stand, participant);
     dds::WaitSet waitset(participant);
     waitset.attach(sins.imuReader());
-    signals.notify(waitset);
+    startup.signals().notify(waitset);
     service::runLoop(waitset, sins.status(), [&](const auto&) { sins.onWake(); });
-  } catch (const dds::DdsError& e) {
-    spdlog::critical("{}", e.what());
-    return 1;
-  }
-  spdlog::info("stopped");
-  return 0;
+  });
 }

@@ -5,9 +5,8 @@
 #include <chrono>
 #include <cstdio>
 
-#include "../common/service.hpp"
+#include "../common/startup.hpp"
 #include "monorail/adapters/dds/convert.hpp"
-#include "monorail/adapters/track_files.hpp"
 #include "monorail/core/stop_advisor.hpp"
 
 namespace monorail {
@@ -64,6 +63,7 @@ class Advisor {
       last_pose_ = std::chrono::steady_clock::now();
       last_pose_ns_ = state.value().t_ns;
       if (state.value().status == core::NavigationStatus::kAligning) return;
+      last_input_ns_ = pose.input_t_ns;
       publish(advisor_.advise(state.value()));
     });
     const auto now = std::chrono::steady_clock::now();
@@ -90,7 +90,7 @@ class Advisor {
       last_phase_ = advisory.phase;
     }
     monorail_StopAdvisory sample;
-    dds::toDds(crane_id_, advisory, sample);
+    dds::toDds(crane_id_, advisory, last_input_ns_, sample);
     if (const std::string failed = advisories_.write(sample); !failed.empty()) {
       return status_.error(failed);
     }
@@ -111,6 +111,7 @@ class Advisor {
   std::chrono::steady_clock::time_point last_pose_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_safe_{};
   std::int64_t last_pose_ns_ = 0;
+  std::int64_t last_input_ns_ = 0;  ///< of the last pose: the advisory reflects it
   bool without_pose_ = false;
   core::StopPhase last_phase_ = core::StopPhase::kIdle;
 };
@@ -135,47 +136,22 @@ core::Result<core::StopAdvisorConfig> readAdvisorConfig(const service::Config& c
 
 int main(int argc, char** argv) {
   using namespace monorail;
-  dds::ShutdownSignals signals;
-  CLI::App app{"monorail-stop-advisor: the parking-stop advisory of one crane"};
-  std::string config_path;
-  std::string crane_id;
-  app.add_option("--config", config_path, "configuration file (TOML)")->required();
-  app.add_option("--crane", crane_id, "crane id, instead of the file's service.crane_id");
-  CLI11_PARSE(app, argc, argv);
-  auto config = service::Config::load(config_path);
-  if (!config)
-    return std::fprintf(stderr, "monorail-stop-advisor: %s\n", config.error().message.c_str()), 2;
-  auto settings = service::readServiceSettings(config.value());
-  auto navigation = service::readNavigationSettings(config.value());
+  service::Startup startup("monorail-stop-advisor", "the parking-stop advisory of one crane");
+  if (!startup.start(argc, argv)) return startup.exitCode();
+  auto navigation = service::readNavigationSettings(startup.config());
+  if (!navigation) return startup.fail(navigation.error().message);
   double pose_timeout_s = 0.5;
-  auto advisor_config = readAdvisorConfig(config.value(), pose_timeout_s);
-  if (!settings || !navigation || !advisor_config) {
-    std::fprintf(stderr, "monorail-stop-advisor: %s: %s\n", config_path.c_str(),
-                 (!settings     ? settings.error()
-                  : !navigation ? navigation.error()
-                                : advisor_config.error())
-                     .message.c_str());
-    return 2;
-  }
-  if (!crane_id.empty()) settings.value().crane_id = crane_id;
-  service::setUpLogging("monorail-stop-advisor", settings.value().log_level);
-  auto map = adapters::loadTrackMap(navigation.value().track_csv, navigation.value().tags_csv);
-  if (!map)
-    return std::fprintf(stderr, "monorail-stop-advisor: %s\n", map.error().message.c_str()), 2;
-  spdlog::info("crane '{}', configuration {}:\n{}", settings.value().crane_id, config_path,
-               config.value().text());
-  try {
-    dds::Participant participant(settings.value().domain_id, settings.value().dds_config);
-    Advisor advisor(settings.value(), map.value(), advisor_config.value(), pose_timeout_s,
+  auto advisor_config = readAdvisorConfig(startup.config(), pose_timeout_s);
+  if (!advisor_config) return startup.fail(advisor_config.error().message);
+  auto map = service::loadMap(navigation.value());
+  if (!map) return startup.fail(map.error().message);
+  startup.announce();
+  return startup.run([&](dds::Participant& participant) {
+    Advisor advisor(startup.settings(), map.value(), advisor_config.value(), pose_timeout_s,
                     participant);
     dds::WaitSet waitset(participant);
     advisor.attach(waitset);
-    signals.notify(waitset);
+    startup.signals().notify(waitset);
     service::runLoop(waitset, advisor.status(), [&](const auto&) { advisor.onWake(); });
-  } catch (const dds::DdsError& e) {
-    spdlog::critical("{}", e.what());
-    return 1;
-  }
-  spdlog::info("stopped");
-  return 0;
+  });
 }

@@ -144,7 +144,9 @@ void toDds(const std::string& crane_id, std::uint64_t run_id, std::uint64_t sequ
   copyArray(calibration.gyro.bias, out.gyro_bias_radps);
   copyArray(calibration.accel.bias, out.accel_bias_mps2);
   storage.clear();
+  out.input_t_ns = state.t_ns;
   if (output.update) {
+    out.input_t_ns = output.update->input_t_ns;
     copyArray(output.update->f_n, out.f_enu_mps2);
     out.dt_s = output.update->dt_s;
     out.stillness = output.update->stillness;
@@ -191,7 +193,8 @@ core::Result<core::InertialOutput> fromDds(const monorail_NavState& in) {
     if (!(in.dt_s > 0.0 && in.dt_s < 1.0) || std::isnan(in.stillness) || in.stillness < 0.0) {
       return core::Error{at + "update interval or stillness out of range"};
     }
-    output.update = core::InertialUpdate{state, vector3(in.f_enu_mps2), in.dt_s, in.stillness};
+    output.update =
+        core::InertialUpdate{state, in.input_t_ns, vector3(in.f_enu_mps2), in.dt_s, in.stillness};
   } else {
     return core::Error{at + "no state while aligning"};
   }
@@ -282,8 +285,10 @@ void toDds(const std::string& crane_id, const core::RfidEvent& event, monorail_R
   out.navigation_chainage_m = event.chainage_m;
 }
 
-void toDds(const std::string& crane_id, const core::FusedState& state, monorail_FusedPose& out) {
+void toDds(const std::string& crane_id, const core::FusedState& state, std::int64_t input_t_ns,
+           monorail_FusedPose& out) {
   out = {};
+  out.input_t_ns = input_t_ns;
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
   out.t_ns = state.t_ns;
   switch (state.status) {
@@ -372,9 +377,10 @@ core::Result<core::StopTarget> fromDds(const monorail_StopTarget& in) {
 static_assert(static_cast<int>(core::StopPhase::kNoPose) == monorail_STOP_NO_POSE,
               "core::StopPhase and the IDL's StopPhase list the phases in the same order");
 
-void toDds(const std::string& crane_id, const core::StopAdvisory& advisory,
+void toDds(const std::string& crane_id, const core::StopAdvisory& advisory, std::int64_t input_t_ns,
            monorail_StopAdvisory& out) {
   out = {};
+  out.input_t_ns = input_t_ns;
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
   out.t_ns = advisory.t_ns;
   if (!advisory.target_id.empty()) {

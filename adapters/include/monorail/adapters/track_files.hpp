@@ -3,6 +3,7 @@
 // (epc,chainage_m[,sigma_m]). Errors name the file and line: a bad number, a bad EPC, or what
 // the track map's checks found about that record.
 #include <string>
+#include <vector>
 
 #include "monorail/core/result.hpp"
 #include "monorail/core/track_map.hpp"
@@ -17,5 +18,11 @@ inline constexpr const char* kTagsWithSigmaCsvHeader = "epc,chainage_m,sigma_m";
 core::Result<core::TrackMap> loadTrackMap(const std::string& track_path,
                                           const std::string& tags_path,
                                           double default_sigma_m = 0.01);
+
+/// Writes both files, the tags with their sigma, so that loading them gives the same map.
+core::Result<core::Success> writeTrackMap(const std::string& track_path,
+                                          const std::string& tags_path,
+                                          const std::vector<core::TrackVertex>& vertices,
+                                          const std::vector<core::SurveyedTag>& tags);
 
 }  // namespace monorail::adapters

@@ -20,6 +20,9 @@ namespace monorail::core {
 /// One strapdown update, with what the fusion needs to propagate its error model.
 struct InertialUpdate {
   EarthNavState state;
+  /// The sample that completed the update: later than the state's time with the
+  /// interpolated compensation, which looks ahead.
+  std::int64_t input_t_ns = 0;
   Eigen::Vector3d f_n = Eigen::Vector3d::Zero();  ///< mean specific force over the update, m/s^2
   double dt_s = 0.0;
   /// The IMU's spread over the last still_window_s against its white noise (mean of rate and

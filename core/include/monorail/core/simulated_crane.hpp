@@ -43,7 +43,9 @@ class SimulatedCrane {
   const SimulationScenario& scenario() const { return scenario_; }
   /// The surveyed track, a vertex every metre.
   std::vector<TrackVertex> surveyedVertices() const;
-  /// The surveyed map: those vertices, the tags where the survey put them.
+  /// The tags where the survey put them, with the survey's sigma.
+  std::vector<SurveyedTag> surveyedTags() const;
+  /// The surveyed map: those vertices and tags.
   TrackMap surveyedMap() const;
   double trackLength_m() const;
 

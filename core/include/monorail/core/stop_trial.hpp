@@ -44,10 +44,16 @@ struct StopRunResult {
   int fixes_rejected = 0;
 };
 
+/// The seed of run `run` of the trial with `seed`: the simulated crane's (SimulatedCrane).
+std::uint64_t trialRunSeed(std::uint64_t seed, int run);
+/// The target of that run: 10 to 150 m past a tag the crane will pass.
+StopTarget trialTarget(const StopTrialConfig& config, std::uint64_t seed, int run);
+
 /// One run (the scenario must be valid), index `run` of the trial with `seed`.
 StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run);
 
 struct StopTrialSummary {
+  std::vector<double> targets_m;
   std::vector<double> stop_errors_m;
   double stop_error_p95_m = 0.0;         ///< of the absolute stop errors
   double along_track_error_p95_m = 0.0;  ///< of the absolute errors over all updates

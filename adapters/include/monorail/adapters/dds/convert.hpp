@@ -52,8 +52,9 @@ core::Result<core::RfidRead> fromDds(const monorail_RfidRead& in);
 void toDds(const std::string& crane_id, const core::FixRecord& fix, monorail_RailFix& out);
 void toDds(const std::string& crane_id, const core::RfidEvent& event, monorail_RailFix& out);
 
-// FusedPose.
-void toDds(const std::string& crane_id, const core::FusedState& state, monorail_FusedPose& out);
+// FusedPose, with the time of the last IMU sample it reflects.
+void toDds(const std::string& crane_id, const core::FusedState& state, std::int64_t input_t_ns,
+           monorail_FusedPose& out);
 core::Result<core::FusedState> fromDds(const monorail_FusedPose& in);
 
 // StopTarget.
@@ -61,8 +62,8 @@ core::Result<core::Success> toDds(const std::string& crane_id, const core::StopT
                                   monorail_StopTarget& out);
 core::Result<core::StopTarget> fromDds(const monorail_StopTarget& in);
 
-// StopAdvisory.
-void toDds(const std::string& crane_id, const core::StopAdvisory& advisory,
+// StopAdvisory, with the time of the last IMU sample it reflects.
+void toDds(const std::string& crane_id, const core::StopAdvisory& advisory, std::int64_t input_t_ns,
            monorail_StopAdvisory& out);
 core::Result<core::StopAdvisory> fromDds(const monorail_StopAdvisory& in);
 

@@ -1,0 +1,56 @@
+#include "startup.hpp"
+
+#include "monorail/adapters/track_files.hpp"
+
+namespace monorail::service {
+
+Startup::Startup(std::string name, const std::string& description)
+    : name_(std::move(name)), app_(name_ + ": " + description) {
+  app_.add_option("--config", config_path_, "configuration file (TOML)")->required();
+  app_.add_option("--crane", crane_id_, "crane id, instead of the file's service.crane_id");
+}
+
+bool Startup::start(int argc, char** argv) {
+  try {
+    app_.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    exit_code_ = app_.exit(e);
+    return false;
+  }
+  auto config = Config::load(config_path_);
+  if (!config) {
+    std::fprintf(stderr, "%s: %s\n", name_.c_str(), config.error().message.c_str());
+    exit_code_ = 2;
+    return false;
+  }
+  config_ = std::move(config).value();
+  auto settings = readServiceSettings(*config_);
+  if (!settings) {
+    exit_code_ = fail(settings.error().message);
+    return false;
+  }
+  settings_ = settings.value();
+  if (!crane_id_.empty()) settings_.crane_id = crane_id_;
+  if (settings_.crane_id.empty()) {
+    exit_code_ = fail("service.crane_id: needed, here or by --crane");
+    return false;
+  }
+  setUpLogging(name_, settings_.log_level);
+  return true;
+}
+
+int Startup::fail(const std::string& message) const {
+  std::fprintf(stderr, "%s: %s: %s\n", name_.c_str(), config_path_.c_str(), message.c_str());
+  return 2;
+}
+
+void Startup::announce() const {
+  spdlog::info("crane '{}', configuration {}:\n{}", settings_.crane_id, config_path_,
+               config_->text());
+}
+
+core::Result<core::TrackMap> loadMap(const NavigationSettings& navigation) {
+  return adapters::loadTrackMap(navigation.track_csv, navigation.tags_csv);
+}
+
+}  // namespace monorail::service

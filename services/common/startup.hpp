@@ -1,0 +1,63 @@
+#pragma once
+// The start of every service's main: SIGINT and SIGTERM caught before any thread starts, the
+// command line (--config, --crane, and the service's own options), the configuration checked,
+// logging set up, and the run with its DDS errors turned into an exit code. Exit codes: 0
+// stopped cleanly, 1 a DDS failure, 2 bad command line or configuration.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "service.hpp"
+
+namespace monorail::service {
+
+class Startup {
+ public:
+  Startup(std::string name, const std::string& description);
+
+  /// Add the service's own options before start().
+  CLI::App& app() { return app_; }
+  /// Parses, loads the configuration and its [service] section, and sets up logging. False
+  /// when the service is to end at once, with exitCode().
+  bool start(int argc, char** argv);
+  int exitCode() const { return exit_code_; }
+  /// A problem found after start(): printed with the configuration's path; exit code 2.
+  int fail(const std::string& message) const;
+  /// Logs the configuration, once.
+  void announce() const;
+
+  const std::string& name() const { return name_; }
+  const Config& config() const { return *config_; }
+  const ServiceSettings& settings() const { return settings_; }
+  dds::ShutdownSignals& signals() { return signals_; }
+
+  /// Runs `body(participant)`; a DDS failure is logged and gives exit code 1.
+  template <typename Body>
+  int run(Body&& body) {
+    try {
+      dds::Participant participant(settings_.domain_id, settings_.dds_config);
+      body(participant);
+    } catch (const dds::DdsError& e) {
+      spdlog::critical("{}", e.what());
+      return 1;
+    }
+    spdlog::info("stopped");
+    return 0;
+  }
+
+ private:
+  dds::ShutdownSignals signals_;  ///< first: before any thread starts
+  std::string name_;
+  CLI::App app_;
+  std::string config_path_;
+  std::string crane_id_;
+  std::optional<Config> config_;
+  ServiceSettings settings_;
+  int exit_code_ = 0;
+};
+
+/// The surveyed track of [navigation].
+core::Result<core::TrackMap> loadMap(const NavigationSettings& navigation);
+
+}  // namespace monorail::service
