@@ -60,9 +60,25 @@ endif()
 # The services as separate processes on loopback (tests/dds/chain-test). Serial: it paces
 # simulated cranes against the wall clock and needs both cores. Not under the sanitizers,
 # which slow the chain below the pace of its simulated clock.
+# The multi-process tests' probe: publishes garbage, waits for statuses and advisories.
+add_executable(monorail-probe dds/probe.cpp)
+target_link_libraries(monorail-probe PRIVATE monorail_service)
+
 if(NOT MONORAIL_SANITIZE)
   add_test(NAME dds_two_cranes_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/chain-test 17)
   set_tests_properties(dds_two_cranes_chain PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 endif()
+
+# Garbage on every input, and a late-joining advisor (tests/dds/garbage-test): not paced, so
+# it runs under the sanitizers too, each build on a domain of its own.
+if(MONORAIL_SANITIZE)
+  set(garbage_domain 21)
+else()
+  set(garbage_domain 20)
+endif()
+add_test(NAME dds_garbage_and_late_joiner COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/garbage-test ${garbage_domain})
+set_tests_properties(dds_garbage_and_late_joiner PROPERTIES
+  TIMEOUT 120
+  ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")

@@ -1,6 +1,7 @@
-// monorail-stop-advisor: FusedPose and StopTarget in, StopAdvisory out. One advisory per pose;
-// when poses stop coming (the fusion or the SINS died or stalled) it advises standing still,
-// every 100 ms, until they return.
+// monorail-stop-advisor: FusedPose and StopTarget in, StopAdvisory out. Every pose goes
+// through the advisor; its advice is published at advisor.rate_hz of sensor time and at once
+// when the phase or the claim changes. When poses stop coming (the fusion or the SINS died or
+// stalled) it advises standing still, every 100 ms, until they return.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -12,14 +13,20 @@
 namespace monorail {
 namespace {
 
+struct AdvisorSettings {
+  core::StopAdvisorConfig advisor;
+  double pose_timeout_s = 0.5;
+  double rate_hz = 50.0;
+};
+
 class Advisor {
  public:
   Advisor(const service::ServiceSettings& service, const core::TrackMap& map,
-          const core::StopAdvisorConfig& config, double pose_timeout_s,
-          dds::Participant& participant)
+          const AdvisorSettings& settings, dds::Participant& participant)
       : crane_id_(service.crane_id),
-        advisor_(map, config),
-        pose_timeout_(pose_timeout_s),
+        advisor_(map, settings.advisor),
+        pose_timeout_(settings.pose_timeout_s),
+        period_ns_(static_cast<std::int64_t>(1e9 / settings.rate_hz)),
         pose_topic_(participant),
         target_topic_(participant),
         advisory_topic_(participant),
@@ -64,7 +71,11 @@ class Advisor {
       last_pose_ns_ = state.value().t_ns;
       if (state.value().status == core::NavigationStatus::kAligning) return;
       last_input_ns_ = pose.input_t_ns;
-      publish(advisor_.advise(state.value()));
+      const core::StopAdvisory advisory = advisor_.advise(state.value());
+      if (advisory.phase != last_phase_ || advisory.in_tolerance != last_claim_ ||
+          advisory.t_ns - last_published_ns_ >= period_ns_ || without_pose_) {
+        publish(advisory);
+      }
     });
     const auto now = std::chrono::steady_clock::now();
     if (now - last_pose_ > pose_timeout_ && now - last_safe_ >= std::chrono::milliseconds(100)) {
@@ -89,6 +100,8 @@ class Advisor {
                    advisory.advised_speed_mps, advisory.confidence);
       last_phase_ = advisory.phase;
     }
+    last_claim_ = advisory.in_tolerance;
+    last_published_ns_ = advisory.t_ns;
     monorail_StopAdvisory sample;
     dds::toDds(crane_id_, advisory, last_input_ns_, sample);
     if (const std::string failed = advisories_.write(sample); !failed.empty()) {
@@ -100,6 +113,7 @@ class Advisor {
   std::string crane_id_;
   core::StopAdvisor advisor_;
   std::chrono::duration<double> pose_timeout_;
+  std::int64_t period_ns_;
   dds::Topic<monorail_FusedPose> pose_topic_;
   dds::Topic<monorail_StopTarget> target_topic_;
   dds::Topic<monorail_StopAdvisory> advisory_topic_;
@@ -114,21 +128,25 @@ class Advisor {
   std::int64_t last_input_ns_ = 0;  ///< of the last pose: the advisory reflects it
   bool without_pose_ = false;
   core::StopPhase last_phase_ = core::StopPhase::kIdle;
+  bool last_claim_ = false;
+  std::int64_t last_published_ns_ = 0;
 };
 
-core::Result<core::StopAdvisorConfig> readAdvisorConfig(const service::Config& config,
-                                                        double& pose_timeout_s) {
+core::Result<AdvisorSettings> readAdvisorSettings(const service::Config& config) {
   service::Section s = config.section("advisor");
-  core::StopAdvisorConfig c;
+  AdvisorSettings settings;
+  core::StopAdvisorConfig& c = settings.advisor;
   c.cruise_speed_mps = s.number("cruise_speed_mps", c.cruise_speed_mps, 0.01, 10);
   c.creep_speed_mps = s.number("creep_speed_mps", c.creep_speed_mps, 0.01, 1);
   c.braking_mps2 = s.number("braking_mps2", c.braking_mps2, 0.01, 5);
   c.reaction_delay_s = s.number("reaction_delay_s", c.reaction_delay_s, 0, 10);
-  pose_timeout_s = s.number("pose_timeout_s", 0.5, 0.05, 10);
+  settings.pose_timeout_s = s.number("pose_timeout_s", settings.pose_timeout_s, 0.05, 10);
+  settings.rate_hz = s.number("rate_hz", settings.rate_hz, 1, 1000);
   if (auto done = s.finish(); !done) return done.error();
-  if (auto valid = core::validate(c); !valid)
+  if (auto valid = core::validate(c); !valid) {
     return core::Error{"advisor." + valid.error().message};
-  return c;
+  }
+  return settings;
 }
 
 }  // namespace
@@ -140,15 +158,13 @@ int main(int argc, char** argv) {
   if (!startup.start(argc, argv)) return startup.exitCode();
   auto navigation = service::readNavigationSettings(startup.config());
   if (!navigation) return startup.fail(navigation.error().message);
-  double pose_timeout_s = 0.5;
-  auto advisor_config = readAdvisorConfig(startup.config(), pose_timeout_s);
-  if (!advisor_config) return startup.fail(advisor_config.error().message);
+  auto advisor_settings = readAdvisorSettings(startup.config());
+  if (!advisor_settings) return startup.fail(advisor_settings.error().message);
   auto map = service::loadMap(navigation.value());
   if (!map) return startup.fail(map.error().message);
   startup.announce();
   return startup.run([&](dds::Participant& participant) {
-    Advisor advisor(startup.settings(), map.value(), advisor_config.value(), pose_timeout_s,
-                    participant);
+    Advisor advisor(startup.settings(), map.value(), advisor_settings.value(), participant);
     dds::WaitSet waitset(participant);
     advisor.attach(waitset);
     startup.signals().notify(waitset);

@@ -1,5 +1,5 @@
-// monorail-latency: the end-to-end latency of the services, from the publication of each
-// ImuBatch to the publication of the StopAdvisory that reflects its last sample (matched by
+// monorail-latency: the end-to-end latency of the services, from the publication of an
+// ImuBatch to the publication of the StopAdvisory that reflects one of its samples (matched by
 // the advisory's input_t_ns), by the samples' source timestamps: the processes share one
 // clock on one machine. Prints per crane the count, p50, p99 and max in microseconds, as JSON.
 #include <algorithm>
@@ -15,7 +15,7 @@
 namespace {
 
 struct CraneLatency {
-  std::map<std::int64_t, dds_time_t> published;  ///< last sample time -> publication
+  std::map<std::int64_t, dds_time_t> published;  ///< sample time -> its batch's publication
   std::vector<double> latencies_us;
 };
 
@@ -53,7 +53,10 @@ int main(int argc, char** argv) {
       batches.updateStatus(counts);
       advisories.updateStatus(counts);
       batches.takeAll([&](const monorail_ImuBatch& b, const dds_sample_info_t& info) {
-        if (info.valid_data) cranes[b.crane_id].published[b.sensor_t_ns] = info.source_timestamp;
+        if (!info.valid_data) return;
+        for (std::uint32_t i = 0; i < b.samples._length; ++i) {
+          cranes[b.crane_id].published[b.samples._buffer[i].t_ns] = info.source_timestamp;
+        }
       });
       advisories.takeAll([&](const monorail_StopAdvisory& a, const dds_sample_info_t& info) {
         if (!info.valid_data) return;

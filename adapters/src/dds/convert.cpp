@@ -42,6 +42,14 @@ std::string where(const char* topic, const char* crane_id, std::size_t capacity,
          std::to_string(sequence) + ": ";
 }
 
+/// "FusedPose crane 7 at 12000000 ns: ", for topics without a sequence number.
+std::string whereAt(const char* topic, const char* crane_id, std::size_t capacity,
+                    std::int64_t t_ns) {
+  const std::size_t length = strnlen(crane_id, capacity);
+  return std::string(topic) + " crane '" + std::string(crane_id, length) + "' at " +
+         std::to_string(t_ns) + " ns: ";
+}
+
 /// A unit quaternion from the wire: finite and of norm 1 within 1e-6, then normalised.
 core::Result<Eigen::Quaterniond> unitQuaternion(const double (&in)[4], const std::string& at) {
   if (!allFinite(in)) return core::Error{at + "attitude is not finite"};
@@ -314,8 +322,7 @@ void toDds(const std::string& crane_id, const core::FusedState& state, std::int6
 }
 
 core::Result<core::FusedState> fromDds(const monorail_FusedPose& in) {
-  const std::string at =
-      where("FusedPose", in.crane_id, sizeof in.crane_id, static_cast<std::uint64_t>(in.t_ns));
+  const std::string at = whereAt("FusedPose", in.crane_id, sizeof in.crane_id, in.t_ns);
   const double values[] = {
       in.chainage_m, in.speed_mps, in.sigma_chainage_m, in.sigma_speed_mps, in.lat_deg,
       in.lon_deg,    in.h_m};
@@ -396,8 +403,7 @@ void toDds(const std::string& crane_id, const core::StopAdvisory& advisory, std:
 }
 
 core::Result<core::StopAdvisory> fromDds(const monorail_StopAdvisory& in) {
-  const std::string at =
-      where("StopAdvisory", in.crane_id, sizeof in.crane_id, static_cast<std::uint64_t>(in.t_ns));
+  const std::string at = whereAt("StopAdvisory", in.crane_id, sizeof in.crane_id, in.t_ns);
   auto id = keyText(in.target_id, sizeof in.target_id, "target_id");
   if (!id) return core::Error{at + id.error().message};
   const double values[] = {in.distance_to_go_m, in.advised_speed_mps, in.confidence,

@@ -1,0 +1,171 @@
+// monorail-probe: the multi-process tests' hand on the bus. It publishes what a broken or
+// hostile producer would (NaN, time going backwards, sequence gaps, empty keys), a plain
+// FusedPose, and waits for a service's status or an advisory, printing what it found as
+// key=value lines for the test script to judge.
+//   monorail-probe --config F garbage-imu | garbage-rfid | garbage-pose
+//   monorail-probe --config F pose --chainage S
+//   monorail-probe --config F status --service NAME [--min-rejected N] [--seconds S]
+//   monorail-probe --config F advisory [--seconds S]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <thread>
+
+#include "../../services/common/startup.hpp"
+#include "monorail/adapters/dds/convert.hpp"
+
+namespace {
+
+using namespace monorail;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Writers need a moment to be matched by readers before they write, and a moment after.
+template <typename T>
+void publishAll(dds::Participant& participant, const std::vector<T>& samples) {
+  dds::Topic<T> topic(participant);
+  dds::Writer<T> writer(participant, topic);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (writer.matchedReaders() == 0 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (const T& sample : samples) {
+    if (const std::string failed = writer.write(sample); !failed.empty()) {
+      std::fprintf(stderr, "%s\n", failed.c_str());
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::printf("published=%zu\n", samples.size());
+}
+
+/// Six bad batches: a NaN, a time going backwards, a sequence gap, a duplicate, an empty
+/// crane (dropped as another crane's), then two good ones around them.
+void garbageImu(dds::Participant& participant, const std::string& crane) {
+  std::vector<std::vector<monorail_ImuIncrement>> storage(8);
+  std::vector<monorail_ImuBatch> batches(8);
+  const auto batch = [&](std::size_t i, std::uint64_t sequence, std::int64_t t_ns, double value) {
+    const core::ImuSample sample{t_ns, Eigen::Vector3d(value, 0, 0), Eigen::Vector3d(0, 0, 0.098)};
+    dds::toDds(crane, sequence, {sample}, monorail_IMU_STATUS_OK, storage[i], batches[i]);
+  };
+  batch(0, 1, 10'000'000, 0.0);
+  batch(1, 2, 20'000'000, kNaN);  // not finite
+  batch(2, 3, 15'000'000, 0.0);   // time backwards
+  batch(3, 7, 30'000'000, 0.0);   // sequence gap (4..6 lost)
+  batch(4, 7, 30'000'000, 0.0);   // duplicate
+  batch(5, 8, 40'000'000, 1e9);   // out of range
+  batch(6, 9, 50'000'000, 0.0);
+  batch(7, 10, 60'000'000, std::numeric_limits<double>::infinity());
+  publishAll(participant, batches);
+}
+
+void garbageRfid(dds::Participant& participant, const std::string& crane) {
+  std::vector<monorail_RfidRead> reads(3);
+  dds::toDds(crane, 1, core::RfidRead{1'000'000, 1, "E2801160", 1, kNaN}, reads[0]);
+  dds::toDds(crane, 2, core::RfidRead{2'000'000, 1, "E2801160", 1, 500.0}, reads[1]);
+  dds::toDds(crane, 3, core::RfidRead{3'000'000, 1, "E2801160", 1, -60.0}, reads[2]);
+  reads[2].epc[0] = '\0';  // empty EPC
+  publishAll(participant, reads);
+}
+
+monorail_FusedPose plainPose(const std::string& crane, double chainage_m) {
+  core::FusedState state;
+  state.t_ns = 1'000'000'000;
+  state.status = core::NavigationStatus::kNavigating;
+  state.standing_still = true;
+  state.chainage_m = chainage_m;
+  state.sigma_chainage_m = 0.01;
+  state.sigma_speed_mps = 0.001;
+  state.position = {0.697, 2.03, 0.0};
+  monorail_FusedPose pose;
+  dds::toDds(crane, state, state.t_ns, pose);
+  return pose;
+}
+
+void garbagePose(dds::Participant& participant, const std::string& crane) {
+  std::vector<monorail_FusedPose> poses(3, plainPose(crane, 10.0));
+  poses[0].chainage_m = kNaN;
+  poses[1].sigma_chainage_m = -1.0;
+  poses[2].q_nb[0] = 2.0;  // not a unit quaternion
+  publishAll(participant, poses);
+}
+
+/// Waits for a sample on topic T of this crane that `accept` takes; prints it with `print`.
+template <typename T, typename Accept, typename Print>
+bool waitFor(dds::Participant& participant, service::Startup& startup, double seconds,
+             Accept&& accept, Print&& print) {
+  dds::Topic<T> topic(participant);
+  dds::Reader<T> reader(participant, topic);
+  dds::WaitSet waitset(participant);
+  waitset.attach(reader.handle());
+  startup.signals().notify(waitset);
+  dds::StatusCounts counts;
+  bool found = false;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!found && !waitset.stopping() && std::chrono::steady_clock::now() < until) {
+    waitset.wait(DDS_MSECS(100));
+    reader.updateStatus(counts);
+    reader.takeAll([&](const T& sample, const dds_sample_info_t& info) {
+      if (!found && info.valid_data && accept(sample)) {
+        print(sample);
+        found = true;
+      }
+    });
+  }
+  return found;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  service::Startup startup("monorail-probe", "test probe on the bus");
+  std::string mode;
+  std::string service_name;
+  double seconds = 10.0;
+  double chainage_m = 10.0;
+  unsigned long long min_rejected = 0;
+  CLI::App& app = startup.app();
+  app.add_option("mode", mode, "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory")
+      ->required()
+      ->check(CLI::IsMember(
+          {"garbage-imu", "garbage-rfid", "garbage-pose", "pose", "status", "advisory"}));
+  app.add_option("--service", service_name, "with status: whose");
+  app.add_option("--seconds", seconds, "how long to wait")->check(CLI::Range(0.1, 600.0));
+  app.add_option("--chainage", chainage_m, "with pose: where");
+  app.add_option("--min-rejected", min_rejected, "with status: wait until it counts this many");
+  if (!startup.start(argc, argv)) return startup.exitCode();
+  const std::string crane = startup.settings().crane_id;
+  bool found = true;
+  const int code = startup.run([&](dds::Participant& participant) {
+    if (mode == "garbage-imu") return garbageImu(participant, crane);
+    if (mode == "garbage-rfid") return garbageRfid(participant, crane);
+    if (mode == "garbage-pose") return garbagePose(participant, crane);
+    if (mode == "pose") return publishAll(participant, std::vector{plainPose(crane, chainage_m)});
+    if (mode == "status") {
+      found = waitFor<monorail_ServiceStatus>(
+          participant, startup, seconds,
+          [&](const monorail_ServiceStatus& s) {
+            return service_name == s.service && crane == s.crane_id &&
+                   s.samples_rejected >= min_rejected;
+          },
+          [](const monorail_ServiceStatus& s) {
+            std::printf(
+                "state=%d\nsamples_in=%llu\nsamples_rejected=%llu\nsamples_lost=%llu\n"
+                "deadlines_missed=%llu\nliveliness_lost=%llu\nlast_error=%s\n",
+                static_cast<int>(s.state), static_cast<unsigned long long>(s.samples_in),
+                static_cast<unsigned long long>(s.samples_rejected),
+                static_cast<unsigned long long>(s.samples_lost),
+                static_cast<unsigned long long>(s.deadlines_missed),
+                static_cast<unsigned long long>(s.liveliness_lost), s.last_error);
+          });
+      return;
+    }
+    found = waitFor<monorail_StopAdvisory>(
+        participant, startup, seconds,
+        [&](const monorail_StopAdvisory& a) { return crane == a.crane_id && a.target_id[0]; },
+        [](const monorail_StopAdvisory& a) {
+          std::printf("target_id=%s\nphase=%d\nadvised_speed_mps=%g\n", a.target_id,
+                      static_cast<int>(a.phase), a.advised_speed_mps);
+        });
+  });
+  return code != 0 ? code : found ? 0 : 4;
+}
