@@ -18,6 +18,7 @@ add_executable(core_tests
   core/strapdown_test.cpp
   core/track_filter_test.cpp
   core/track_map_test.cpp
+  core/inertial_navigator_test.cpp
   core/track_navigator_test.cpp
   core/track_irregularity_test.cpp
 )
@@ -65,6 +66,10 @@ add_executable(monorail-probe dds/probe.cpp)
 target_link_libraries(monorail-probe PRIVATE monorail_service)
 
 if(NOT MONORAIL_SANITIZE)
+  add_test(NAME dds_sins_killed_and_restarted COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/restart-test 22)
+  set_tests_properties(dds_sins_killed_and_restarted PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 120
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
   add_test(NAME dds_two_cranes_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/chain-test 17)
   set_tests_properties(dds_two_cranes_chain PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300

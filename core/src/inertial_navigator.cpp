@@ -7,6 +7,17 @@
 
 namespace monorail::core {
 
+EarthNavState applyLateCorrection(const EarthNavState& now, const EarthNavState& answered,
+                                  const EarthNavState& corrected) {
+  const LocalFrame there(answered.position);
+  const Eigen::Vector3d moved_m = there.enu(corrected.position);
+  EarthNavState shifted = now;
+  shifted.position = LocalFrame(now.position).geodetic(moved_m);
+  shifted.v_n = now.v_n + (corrected.v_n - answered.v_n);
+  shifted.q_nb = (corrected.q_nb * answered.q_nb.conjugate() * now.q_nb).normalized();
+  return shifted;
+}
+
 InertialNavigator::InertialNavigator(const TrackNavigatorConfig& config, const Geodetic& stand)
     : config_(config), stand_(stand) {}
 

@@ -32,6 +32,15 @@ RfidPassDetector::RfidPassDetector(const TrackMap& map, const RfidPassConfig& co
       read_this_pass_(map.tags().size(), false),
       passed_(map.tags().size(), false) {}
 
+void RfidPassDetector::restart(double navigation_chainage_m) {
+  open_.clear();
+  const double antenna_m = navigation_chainage_m + config_.antenna_offset_m;
+  for (std::size_t i = 0; i < map_.tags().size(); ++i) {
+    passed_[i] = antenna_m > map_.tags()[i].chainage_m;
+    read_this_pass_[i] = false;
+  }
+}
+
 void RfidPassDetector::addRead(const RfidRead& read, double navigation_chainage_m) {
   const SurveyedTag* tag = map_.findTag(read.epc);
   if (tag == nullptr) {

@@ -71,6 +71,8 @@ NavigationCorrection TrackFusion::start(const AlignmentResult& alignment,
   consecutive_rejections_ = 0;
   integrity_lost_ = false;
   last_rejected_.reset();
+  pending_reads_.clear();
+  passes_.restart(chainage_m);
   latest_ = fusedState(state, true);
   return {state, calibration_};
 }

@@ -15,9 +15,10 @@ namespace {
 class Fusion {
  public:
   Fusion(const service::ServiceSettings& service, const service::NavigationSettings& navigation,
-         const core::TrackMap& map, dds::Participant& participant)
+         double restart_sigma_m, const core::TrackMap& map, dds::Participant& participant)
       : crane_id_(service.crane_id),
         navigation_(navigation),
+        restart_sigma_m_(restart_sigma_m),
         fusion_(map, navigation.navigator),
         state_topic_(participant),
         correction_topic_(participant),
@@ -83,12 +84,12 @@ class Fusion {
   void start(const monorail_NavState& state, const core::AlignmentResult& alignment) {
     const core::TrackNavigatorConfig& config = navigation_.navigator;
     // The first alignment stands where the configuration says; a later one (the SINS started
-    // again) where the last solution was, as well as it was known.
+    // again) where the last solution was, widened by how far the crane may have moved unseen
+    // in between: braking to a stand from cruise takes it some metres on.
     const bool again = fusion_.started();
     const double chainage = again ? fusion_.latest().chainage_m : config.init_chainage_m;
-    const double sigma =
-        again ? std::max(fusion_.latest().sigma_chainage_m, config.init_chainage_sigma_m)
-              : config.init_chainage_sigma_m;
+    const double sigma = again ? std::max(fusion_.latest().sigma_chainage_m, restart_sigma_m_)
+                               : config.init_chainage_sigma_m;
     run_id_ = state.run_id;
     sequence_ = state.sequence_number;
     spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_,
@@ -137,6 +138,7 @@ class Fusion {
 
   std::string crane_id_;
   service::NavigationSettings navigation_;
+  double restart_sigma_m_;
   core::TrackFusion fusion_;
   dds::Topic<monorail_NavState> state_topic_;
   dds::Topic<monorail_NavCorrection> correction_topic_;
@@ -162,11 +164,15 @@ int main(int argc, char** argv) {
   if (!startup.start(argc, argv)) return startup.exitCode();
   auto navigation = service::readNavigationSettings(startup.config());
   if (!navigation) return startup.fail(navigation.error().message);
+  service::Section section = startup.config().section("fusion");
+  const double restart_sigma_m = section.number("restart_chainage_sigma_m", 10.0, 0.01, 1000.0);
+  if (auto done = section.finish(); !done) return startup.fail(done.error().message);
   auto map = service::loadMap(navigation.value());
   if (!map) return startup.fail(map.error().message);
   startup.announce();
   return startup.run([&](dds::Participant& participant) {
-    Fusion fusion(startup.settings(), navigation.value(), map.value(), participant);
+    Fusion fusion(startup.settings(), navigation.value(), restart_sigma_m, map.value(),
+                  participant);
     dds::WaitSet waitset(participant);
     fusion.attach(waitset);
     startup.signals().notify(waitset);

@@ -12,6 +12,7 @@
 #include "../common/startup.hpp"
 #include "monorail/adapters/dds/convert.hpp"
 #include "monorail/adapters/scenario_file.hpp"
+#include "monorail/adapters/simulation_csv.hpp"
 #include "monorail/adapters/track_files.hpp"
 #include "monorail/core/simulated_crane.hpp"
 #include "monorail/core/stop_trial.hpp"
@@ -76,6 +77,10 @@ class Sim {
       const core::SimulatedCrane::Step step = crane_.step();
       const double t_s = core::secondsFromNanoseconds(step.imu.t_ns);
       for (const core::RfidRead& read : step.reads) publishRead(read);
+      if (record_) {
+        record_->imu(step.imu);
+        for (const core::RfidRead& read : step.reads) record_->rfid(read);
+      }
       batch_.push_back(step.imu);
       if (static_cast<int>(batch_.size()) >= options_.batch) publishBatch();
       if (step.imu.t_ns % 100'000'000 == 0) publishTruth(t_s);
@@ -88,7 +93,7 @@ class Sim {
       const bool at_rest = moved && crane_.truth(t_s).first == 0.0 && t_s > dwell_s_ + 1.0;
       at_rest_since_s = !at_rest ? -1.0 : at_rest_since_s < 0.0 ? t_s : at_rest_since_s;
       const bool settled = at_rest_since_s >= 0.0 && t_s - at_rest_since_s >= options_.settle_s &&
-                           last_speed_ == 0.0 && evaluation_.target;
+                           last_speed_ == 0.0 && evaluation_.target && stopPhase();
       if (settled || t_s > options_.max_seconds || stopping.stopping()) break;
     }
     status_.setState(monorail_SERVICE_STOPPING);
@@ -96,6 +101,21 @@ class Sim {
   }
 
   const Evaluation& evaluation() const { return evaluation_; }
+  /// Writes what the crane published (imu.csv, rfid.csv) and the poses it judged (poses.csv:
+  /// t,chainage_m,sigma_m,truth_m) into `folder`, for reprocessing offline.
+  core::Result<core::Success> recordInto(const std::string& folder) {
+    auto sink = adapters::SimulationCsvSink::create(folder);
+    if (!sink) return sink.error();
+    record_ = std::move(sink).value();
+    poses_out_ = std::fopen((folder + "/poses.csv").c_str(), "w");
+    if (poses_out_ == nullptr) return core::Error{folder + "/poses.csv: cannot write"};
+    std::fputs("t,chainage_m,sigma_m,truth_m\n", poses_out_);
+    return core::Success{};
+  }
+  core::Result<core::Success> closeRecord() {
+    if (poses_out_ != nullptr) std::fclose(poses_out_);
+    return record_ ? record_->close() : core::Result<core::Success>(core::Success{});
+  }
 
  private:
   void publishRead(const core::RfidRead& read) {
@@ -127,6 +147,13 @@ class Sim {
     ++status_.samples_out;
   }
 
+  /// Standing still counts as the end of the stop only when the advice is to stop there, not
+  /// while the navigation is away (no-pose) or the target is not yet known.
+  bool stopPhase() const {
+    return last_phase_ == core::StopPhase::kStop || last_phase_ == core::StopPhase::kHeld ||
+           last_phase_ == core::StopPhase::kOvershoot;
+  }
+
   void takeInputs(double t_s) {
     advisories_.updateStatus(status_.wire);
     advisories_.takeAll([&](const monorail_StopAdvisory& a, const dds_sample_info_t& info) {
@@ -135,6 +162,7 @@ class Sim {
       auto advisory = dds::fromDds(a);
       if (!advisory) return status_.rejected(advisory.error().message);
       last_speed_ = advisory.value().advised_speed_mps;
+      last_phase_ = advisory.value().phase;
       crane_.command(t_s, last_speed_);
       if (advisory.value().in_tolerance && evaluation_.target) {
         evaluation_.claimed = true;
@@ -152,6 +180,11 @@ class Sim {
       if (pose_s > crane_.drivenUntil_s() || pose.value().sigma_chainage_m <= 0.0) return;
       const double error = pose.value().chainage_m - crane_.truth(pose_s).value;
       evaluation_.along_track_errors_m.push_back(error);
+      if (poses_out_) {
+        std::fprintf(poses_out_, "%lld,%.6f,%.6f,%.6f\n", static_cast<long long>(pose.value().t_ns),
+                     pose.value().chainage_m, pose.value().sigma_chainage_m,
+                     crane_.truth(pose_s).value);
+      }
       evaluation_.nees_sum += std::pow(error / pose.value().sigma_chainage_m, 2);
     });
     targets_.takeAll([&](const monorail_StopTarget& t, const dds_sample_info_t& info) {
@@ -213,9 +246,12 @@ class Sim {
   std::uint64_t batch_sequence_ = 0;
   std::uint64_t read_sequence_ = 0;
   double last_speed_ = 0.0;
+  core::StopPhase last_phase_ = core::StopPhase::kIdle;
   Evaluation evaluation_;
   std::set<std::string> read_tags_;
   std::set<std::string> missed_reported_;
+  std::unique_ptr<adapters::SimulationCsvSink> record_;
+  std::FILE* poses_out_ = nullptr;
 };
 
 void writeResult(const std::string& path, const std::string& crane_id, const Sim& sim,
@@ -249,6 +285,7 @@ int main(int argc, char** argv) {
   service::Startup startup("monorail-sim", "a simulated crane with its IMU and RFID reader");
   SimOptions options;
   std::string survey_out;
+  std::string record_dir;
   CLI::App& app = startup.app();
   app.add_option("--scenario", options.scenario_path, "scenario file (TOML)")->required();
   app.add_option("--seed", options.seed, "seed of the trial: track, devices, survey");
@@ -260,6 +297,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-seconds", options.max_seconds, "simulated time at most")
       ->check(CLI::Range(1.0, 1e6));
   app.add_option("--result", options.result_path, "the stop's result (JSON)");
+  app.add_option("--record-dir", record_dir,
+                 "write what the crane published and the poses it judged here (CSV)");
   app.add_option("--survey-out", survey_out,
                  "write track.csv and tags.csv of the run here, and end");
   if (!startup.start(argc, argv)) return startup.exitCode();
@@ -278,7 +317,14 @@ int main(int argc, char** argv) {
     dds::WaitSet waitset(participant);
     startup.signals().notify(waitset);
     Sim sim(startup.settings().crane_id, options, scenario.value(), participant);
+    if (!record_dir.empty()) {
+      if (auto recording = sim.recordInto(record_dir); !recording) {
+        spdlog::error("{}", recording.error().message);
+        return;
+      }
+    }
     const double final_m = sim.run(waitset);
+    if (auto closed = sim.closeRecord(); !closed) spdlog::error("{}", closed.error().message);
     spdlog::info("final chainage {:.4f} m", final_m);
     if (!options.result_path.empty()) {
       writeResult(options.result_path, startup.settings().crane_id, sim, final_m);

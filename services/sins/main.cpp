@@ -3,9 +3,10 @@
 // update (when a fusion is there) and takes it before the next, so the distributed navigation
 // computes what the offline one does. Bad samples are counted and skipped; short gaps are
 // bridged by holding the last sample, long ones start a new alignment.
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <deque>
+#include <utility>
 
 #include "../common/startup.hpp"
 #include "monorail/adapters/dds/convert.hpp"
@@ -18,7 +19,7 @@ namespace {
 struct SinsSettings {
   service::ServiceSettings service;
   service::NavigationSettings navigation;
-  double correction_timeout_s = 0.5;
+  double correction_timeout_s = 5.0;
   int max_bridged_samples = 20;
 };
 
@@ -29,7 +30,7 @@ core::Result<SinsSettings> readSettings(const service::Startup& startup) {
   if (!nav) return nav.error();
   settings.navigation = nav.value();
   service::Section s = startup.config().section("sins");
-  settings.correction_timeout_s = s.number("correction_timeout_s", 0.5, 0.001, 10.0);
+  settings.correction_timeout_s = s.number("correction_timeout_s", 5.0, 0.001, 60.0);
   settings.max_bridged_samples = static_cast<int>(s.integer("max_bridged_samples", 20, 0, 1000));
   if (auto done = s.finish(); !done) return done.error();
   return settings;
@@ -147,6 +148,7 @@ class Sins {
     monorail_NavState state;
     dds::toDds(settings_.service.crane_id, run_id_, sequence_, navigator_->samplePeriod_ns(),
                output, navigator_->calibration(), covariance_storage_, state);
+    remember(sequence_, output.alignment ? output.alignment->state : output.update->state);
     write(state);
   }
 
@@ -157,8 +159,9 @@ class Sins {
     ++status_.samples_out;
   }
 
-  /// Waits for the correction of update `sequence` while a fusion is matched; after one that
-  /// did not come in time, goes on uncorrected until the fusion answers again.
+  /// Waits for the correction of update `sequence` while a fusion is matched and alive; after
+  /// one that did not come in time, goes on uncorrected until the fusion answers again. A
+  /// correction that comes late is taken as a change of the state now (applyLateCorrection).
   void answer(std::uint64_t sequence) {
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration<double>(settings_.correction_timeout_s);
@@ -171,16 +174,21 @@ class Sins {
           return;
         }
         fusion_answers_ = true;
-        if (c.sequence_number != sequence) return;  // one that came too late
         auto correction = dds::fromDds(c);
         if (!correction) return status_.rejected(correction.error().message);
         core::ImuCalibration calibration = navigator_->calibration();
         calibration.gyro.bias = correction.value().calibration.gyro.bias;
         calibration.accel.bias = correction.value().calibration.accel.bias;
-        navigator_->correct(correction.value().state, calibration);
-        answered = true;
+        if (c.sequence_number == sequence) {
+          navigator_->correct(correction.value().state, calibration);
+          answered = true;
+        } else {
+          takeLate(c.sequence_number, correction.value().state, calibration);
+        }
       });
-      if (answered || !fusion_answers_ || correction_status_.matched_endpoints == 0) return;
+      const bool fusion_there =
+          correction_status_.matched_endpoints > 0 && correction_status_.alive_writers > 0;
+      if (answered || !fusion_answers_ || !fusion_there) return;
       const auto left = deadline - std::chrono::steady_clock::now();
       if (left <= std::chrono::nanoseconds(0)) {
         status_.error("no NavCorrection for update " + std::to_string(sequence) + " within " +
@@ -192,6 +200,31 @@ class Sins {
       correction_wait_.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
     }
   }
+
+  /// Remembers what update `sequence` published, for a correction that comes late.
+  void remember(std::uint64_t sequence, const core::EarthNavState& state) {
+    published_.push_back({sequence, state});
+    while (published_.size() > kRemembered) published_.pop_front();
+  }
+
+  void takeLate(std::uint64_t sequence, const core::EarthNavState& corrected,
+                const core::ImuCalibration& calibration) {
+    for (const auto& [published_sequence, answered] : published_) {
+      if (published_sequence != sequence) continue;
+      navigator_->correct(core::applyLateCorrection(navigator_->state(), answered, corrected),
+                          calibration);
+      ++late_corrections_;
+      if (late_corrections_ <= 10 || late_corrections_ % 1000 == 0) {
+        spdlog::warn("correction of update {} came late ({} so far): taken as a change of now",
+                     sequence, late_corrections_);
+      }
+      return;
+    }
+    status_.rejected("NavCorrection of update " + std::to_string(sequence) +
+                     " came too late to be taken");
+  }
+
+  static constexpr std::size_t kRemembered = 4096;  ///< updates: tens of seconds
 
   SinsSettings settings_;
   core::Geodetic stand_;
@@ -207,6 +240,8 @@ class Sins {
   core::ImuSampleChecker checker_;
   core::ImuSample last_sample_;
   std::vector<double> covariance_storage_;
+  std::deque<std::pair<std::uint64_t, core::EarthNavState>> published_;
+  std::uint64_t late_corrections_ = 0;
   std::uint64_t run_id_ = 0;
   std::uint64_t sequence_ = 0;
   std::uint64_t batch_sequence_ = 0;

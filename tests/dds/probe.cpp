@@ -4,7 +4,8 @@
 // key=value lines for the test script to judge.
 //   monorail-probe --config F garbage-imu | garbage-rfid | garbage-pose
 //   monorail-probe --config F pose --chainage S
-//   monorail-probe --config F status --service NAME [--min-rejected N] [--seconds S]
+//   monorail-probe --config F status --service NAME [--min-rejected N] [--min-noticed N]
+//                  [--seconds S]   (noticed: deadlines missed plus liveliness lost)
 //   monorail-probe --config F advisory [--seconds S]
 #include <chrono>
 #include <cmath>
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
   double seconds = 10.0;
   double chainage_m = 10.0;
   unsigned long long min_rejected = 0;
+  unsigned long long min_noticed = 0;
   CLI::App& app = startup.app();
   app.add_option("mode", mode, "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory")
       ->required()
@@ -132,6 +134,8 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "how long to wait")->check(CLI::Range(0.1, 600.0));
   app.add_option("--chainage", chainage_m, "with pose: where");
   app.add_option("--min-rejected", min_rejected, "with status: wait until it counts this many");
+  app.add_option("--min-noticed", min_noticed,
+                 "with status: wait until deadlines missed and liveliness lost add up to this");
   if (!startup.start(argc, argv)) return startup.exitCode();
   const std::string crane = startup.settings().crane_id;
   bool found = true;
@@ -145,7 +149,8 @@ int main(int argc, char** argv) {
           participant, startup, seconds,
           [&](const monorail_ServiceStatus& s) {
             return service_name == s.service && crane == s.crane_id &&
-                   s.samples_rejected >= min_rejected;
+                   s.samples_rejected >= min_rejected &&
+                   s.deadlines_missed + s.liveliness_lost >= min_noticed;
           },
           [](const monorail_ServiceStatus& s) {
             std::printf(

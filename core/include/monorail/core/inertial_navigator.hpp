@@ -37,6 +37,13 @@ struct InertialOutput {
   std::optional<InertialUpdate> update;
 };
 
+/// A correction that came too late to be taken before the next update: what the fusion did to
+/// the state it answered (`answered` became `corrected`) done to the state now. Position and
+/// velocity move by the same amounts, the attitude turns by the same rotation in n. A first
+/// order way back into step, not the exact lockstep.
+EarthNavState applyLateCorrection(const EarthNavState& now, const EarthNavState& answered,
+                                  const EarthNavState& corrected);
+
 class InertialNavigator {
  public:
   /// Aligns at `stand`; `config` must be valid.
@@ -49,6 +56,8 @@ class InertialNavigator {
   Result<std::optional<InertialOutput>> next();
   /// The fusion's answer to the last output.
   void correct(const EarthNavState& state, const ImuCalibration& calibration);
+  /// The state now, for a late correction (applyLateCorrection).
+  const EarthNavState& state() const { return strapdown_->state(); }
 
   bool aligned() const { return strapdown_.has_value(); }
   std::int64_t samplePeriod_ns() const { return sample_period_ns_; }

@@ -53,6 +53,9 @@ class RfidPassDetector {
 
   /// A read, with the navigation's chainage of the IMU at the read's time.
   void addRead(const RfidRead& read, double navigation_chainage_m);
+  /// Starts afresh with the antenna at `navigation_chainage_m`: open bursts are dropped (their
+  /// chainages belong to a solution that is gone) and tags behind it count as passed.
+  void restart(double navigation_chainage_m);
   /// Time moves on: closes bursts that have ended and judges tags left behind unread.
   void advance(std::int64_t t_ns, double navigation_chainage_m);
 

@@ -64,7 +64,8 @@ class TrackFusion {
 
   /// Starts, or starts again after the strapdown aligned anew, with the crane standing at
   /// `chainage_m`, known to `sigma_m`: attitude, velocity and biases keep what the alignment
-  /// found, the position is moved onto the rail there.
+  /// found, the position is moved onto the rail there. Reads not yet taken and passes under
+  /// way are dropped: they were timed by the solution before.
   NavigationCorrection start(const AlignmentResult& alignment, std::int64_t sample_period_ns,
                              double chainage_m, double sigma_m);
   bool started() const { return filter_.has_value(); }
