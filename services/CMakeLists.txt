@@ -3,7 +3,7 @@ add_subdirectory(monorail)
 add_subdirectory(common)
 
 # The DDS services, each its own executable (issue 5). CLI11 only in their main.cpp.
-foreach(service sins rfid-fusion stop-advisor sim dispatch)
+foreach(service imu sins rfid-fusion stop-advisor sim dispatch)
   add_executable(monorail-${service} ${service}/main.cpp)
   target_link_libraries(monorail-${service} PRIVATE monorail_service)
 endforeach()

@@ -175,7 +175,7 @@ core::Result<NavigationSettings> readNavigationSettings(const Config& config) {
 
 Status::Status(const dds::Participant& participant, std::string service, std::string crane_id)
     : topic_(participant),
-      writer_(participant, topic_),
+      writer_(participant, topic_, ""),  // fleet-wide: every status in one partition
       service_(std::move(service)),
       crane_id_(std::move(crane_id)) {}
 

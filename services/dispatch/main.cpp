@@ -103,13 +103,13 @@ int main(int argc, char** argv) {
   const int code = startup.run([&](dds::Participant& participant) {
     dds::Topic<monorail_StopTarget> target_topic(participant);
     dds::Topic<monorail_StopAdvisory> advisory_topic(participant);
-    dds::Writer<monorail_StopTarget> targets(participant, target_topic);
+    dds::Writer<monorail_StopTarget> targets(participant, target_topic, crane_id);
     if (cancel_only) {
       spdlog::info("cancelling target '{}' of crane '{}'", target.id, crane_id);
       static_cast<void>(cancel(targets, sample));
       return;
     }
-    dds::Reader<monorail_StopAdvisory> advisories(participant, advisory_topic);
+    dds::Reader<monorail_StopAdvisory> advisories(participant, advisory_topic, crane_id);
     if (const std::string failed = targets.write(sample); !failed.empty()) {
       throw dds::DdsError(failed, DDS_RETCODE_ERROR);
     }

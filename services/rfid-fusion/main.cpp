@@ -25,11 +25,11 @@ class Fusion {
         read_topic_(participant),
         pose_topic_(participant),
         fix_topic_(participant),
-        states_(participant, state_topic_),
-        reads_(participant, read_topic_),
-        corrections_(participant, correction_topic_),
-        poses_(participant, pose_topic_),
-        fixes_(participant, fix_topic_),
+        states_(participant, state_topic_, crane_id_),
+        reads_(participant, read_topic_, crane_id_),
+        corrections_(participant, correction_topic_, crane_id_),
+        poses_(participant, pose_topic_, crane_id_),
+        fixes_(participant, fix_topic_, crane_id_),
         status_(participant, "monorail-rfid-fusion", service.crane_id) {}
 
   void attach(dds::WaitSet& waitset) {

@@ -58,13 +58,13 @@ class Sim {
         pose_topic_(participant),
         target_topic_(participant),
         fix_topic_(participant),
-        imu_(participant, imu_topic_),
-        reads_(participant, read_topic_),
-        truth_(participant, truth_topic_),
-        advisories_(participant, advisory_topic_),
-        poses_(participant, pose_topic_),
-        targets_(participant, target_topic_),
-        fixes_(participant, fix_topic_),
+        imu_(participant, imu_topic_, crane_id_),
+        reads_(participant, read_topic_, crane_id_),
+        truth_(participant, truth_topic_, crane_id_),
+        advisories_(participant, advisory_topic_, crane_id_),
+        poses_(participant, pose_topic_, crane_id_),
+        targets_(participant, target_topic_, crane_id_),
+        fixes_(participant, fix_topic_, crane_id_),
         status_(participant, "monorail-sim", crane_id) {}
 
   /// Runs until the stop is over, the time is up or `stopping` says so; the final chainage.

@@ -44,9 +44,9 @@ class Sins {
         imu_topic_(participant),
         state_topic_(participant),
         correction_topic_(participant),
-        imu_(participant, imu_topic_),
-        states_(participant, state_topic_),
-        corrections_(participant, correction_topic_),
+        imu_(participant, imu_topic_, settings_.service.crane_id),
+        states_(participant, state_topic_, settings_.service.crane_id),
+        corrections_(participant, correction_topic_, settings_.service.crane_id),
         correction_wait_(participant),
         status_(participant, "monorail-sins", settings.service.crane_id) {
     correction_wait_.attach(corrections_.handle());
@@ -74,29 +74,43 @@ class Sins {
   }
 
   void onBatch(const monorail_ImuBatch& batch) {
-    ++status_.samples_in;
     if (std::string(batch.crane_id) != settings_.service.crane_id) return;
-    if (batch_sequence_ != 0 && batch.sequence_number != batch_sequence_ + 1) {
-      const auto missing =
-          batch.sequence_number > batch_sequence_ ? batch.sequence_number - batch_sequence_ - 1 : 0;
-      status_.samples_lost += missing;
-      status_.rejected("ImuBatch crane '" + settings_.service.crane_id + "': sequence " +
-                       std::to_string(batch.sequence_number) + " after " +
-                       std::to_string(batch_sequence_));
-    }
-    if (batch.sequence_number > batch_sequence_) batch_sequence_ = batch.sequence_number;
+    ++status_.samples_in;
+    if (!acceptSequence(batch.sequence_number)) return;
     auto samples = dds::fromDds(batch);
     if (!samples) return status_.rejected(samples.error().message);
     for (const core::ImuSample& sample : samples.value()) onSample(sample, batch.sequence_number);
     process();
   }
 
+  /// Judges a batch's sequence number: a duplicate is skipped, a gap counted (the samples'
+  /// times then tell how long it was), a number below the last is a new run of the source.
+  bool acceptSequence(std::uint64_t sequence) {
+    const std::string at = "ImuBatch crane '" + settings_.service.crane_id + "': sequence " +
+                           std::to_string(sequence) + " after " + std::to_string(batch_sequence_);
+    const bool first = batch_sequence_ == 0;
+    const std::uint64_t last = std::exchange(batch_sequence_, sequence);
+    if (first || sequence == last + 1) return true;
+    if (sequence == last) {
+      status_.rejected(at + ": a duplicate, skipped");
+      return false;
+    }
+    if (sequence > last) {
+      status_.samples_lost += sequence - last - 1;
+      status_.rejected(at + ": " + std::to_string(sequence - last - 1) + " batches lost");
+    } else {
+      spdlog::warn("{}: the source started again", at);
+    }
+    return true;
+  }
+
   void onSample(const core::ImuSample& sample, std::uint64_t sequence) {
     const auto rejection = checker_.check(sample);
     if (!rejection) return accept(sample);
-    const std::string at = "ImuBatch crane '" + settings_.service.crane_id + "' sequence " +
-                           std::to_string(sequence) + " t " + std::to_string(sample.t_ns) +
-                           " ns: " + core::toString(rejection->fault) + ": " + rejection->detail;
+    const std::string sample_at = "ImuBatch crane '" + settings_.service.crane_id + "' sequence " +
+                                  std::to_string(sequence) + " t " + std::to_string(sample.t_ns) +
+                                  " ns: ";
+    const std::string at = sample_at + core::toString(rejection->fault) + ": " + rejection->detail;
     if (rejection->fault != core::ImuFault::kGap) return status_.rejected(at);
     const std::int64_t period = *checker_.samplePeriod_ns();
     const std::int64_t missing = (sample.t_ns - last_sample_.t_ns) / period - 1;
@@ -115,7 +129,12 @@ class Sins {
       static_cast<void>(checker_.check(held));
       accept(held);
     }
-    if (!checker_.check(sample)) accept(sample);
+    // Bridged, the sample is judged again, now for what the gap hid (its range, say).
+    if (const auto after_gap = checker_.check(sample)) {
+      return status_.rejected(sample_at + core::toString(after_gap->fault) + ": " +
+                              after_gap->detail);
+    }
+    accept(sample);
   }
 
   void accept(const core::ImuSample& sample) {

@@ -30,9 +30,9 @@ class Advisor {
         pose_topic_(participant),
         target_topic_(participant),
         advisory_topic_(participant),
-        poses_(participant, pose_topic_),
-        targets_(participant, target_topic_),
-        advisories_(participant, advisory_topic_),
+        poses_(participant, pose_topic_, crane_id_),
+        targets_(participant, target_topic_, crane_id_),
+        advisories_(participant, advisory_topic_, crane_id_),
         status_(participant, "monorail-stop-advisor", service.crane_id) {}
 
   void attach(dds::WaitSet& waitset) {

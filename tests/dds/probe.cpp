@@ -5,7 +5,8 @@
 //   monorail-probe --config F garbage-imu | garbage-rfid | garbage-pose
 //   monorail-probe --config F pose --chainage S
 //   monorail-probe --config F status --service NAME [--min-rejected N] [--min-noticed N]
-//                  [--seconds S]   (noticed: deadlines missed plus liveliness lost)
+//                  [--min-in N] [--seconds S]   (noticed: deadlines missed plus liveliness
+//                  lost; in: samples taken)
 //   monorail-probe --config F advisory [--seconds S]
 #include <chrono>
 #include <cmath>
@@ -23,9 +24,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Writers need a moment to be matched by readers before they write, and a moment after.
 template <typename T>
-void publishAll(dds::Participant& participant, const std::vector<T>& samples) {
+void publishAll(dds::Participant& participant, const std::string& crane,
+                const std::vector<T>& samples) {
   dds::Topic<T> topic(participant);
-  dds::Writer<T> writer(participant, topic);
+  dds::Writer<T> writer(participant, topic, crane);
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (writer.matchedReaders() == 0 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -56,7 +58,7 @@ void garbageImu(dds::Participant& participant, const std::string& crane) {
   batch(5, 8, 40'000'000, 1e9);   // out of range
   batch(6, 9, 50'000'000, 0.0);
   batch(7, 10, 60'000'000, std::numeric_limits<double>::infinity());
-  publishAll(participant, batches);
+  publishAll(participant, crane, batches);
 }
 
 void garbageRfid(dds::Participant& participant, const std::string& crane) {
@@ -65,7 +67,7 @@ void garbageRfid(dds::Participant& participant, const std::string& crane) {
   dds::toDds(crane, 2, core::RfidRead{2'000'000, 1, "E2801160", 1, 500.0}, reads[1]);
   dds::toDds(crane, 3, core::RfidRead{3'000'000, 1, "E2801160", 1, -60.0}, reads[2]);
   reads[2].epc[0] = '\0';  // empty EPC
-  publishAll(participant, reads);
+  publishAll(participant, crane, reads);
 }
 
 monorail_FusedPose plainPose(const std::string& crane, double chainage_m) {
@@ -87,15 +89,15 @@ void garbagePose(dds::Participant& participant, const std::string& crane) {
   poses[0].chainage_m = kNaN;
   poses[1].sigma_chainage_m = -1.0;
   poses[2].q_nb[0] = 2.0;  // not a unit quaternion
-  publishAll(participant, poses);
+  publishAll(participant, crane, poses);
 }
 
 /// Waits for a sample on topic T of this crane that `accept` takes; prints it with `print`.
 template <typename T, typename Accept, typename Print>
-bool waitFor(dds::Participant& participant, service::Startup& startup, double seconds,
-             Accept&& accept, Print&& print) {
+bool waitFor(dds::Participant& participant, const std::string& partition, service::Startup& startup,
+             double seconds, Accept&& accept, Print&& print) {
   dds::Topic<T> topic(participant);
-  dds::Reader<T> reader(participant, topic);
+  dds::Reader<T> reader(participant, topic, partition);
   dds::WaitSet waitset(participant);
   waitset.attach(reader.handle());
   startup.signals().notify(waitset);
@@ -125,6 +127,7 @@ int main(int argc, char** argv) {
   double chainage_m = 10.0;
   unsigned long long min_rejected = 0;
   unsigned long long min_noticed = 0;
+  unsigned long long min_in = 0;
   CLI::App& app = startup.app();
   app.add_option("mode", mode, "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory")
       ->required()
@@ -134,6 +137,7 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "how long to wait")->check(CLI::Range(0.1, 600.0));
   app.add_option("--chainage", chainage_m, "with pose: where");
   app.add_option("--min-rejected", min_rejected, "with status: wait until it counts this many");
+  app.add_option("--min-in", min_in, "with status: wait until it took this many samples");
   app.add_option("--min-noticed", min_noticed,
                  "with status: wait until deadlines missed and liveliness lost add up to this");
   if (!startup.start(argc, argv)) return startup.exitCode();
@@ -143,13 +147,14 @@ int main(int argc, char** argv) {
     if (mode == "garbage-imu") return garbageImu(participant, crane);
     if (mode == "garbage-rfid") return garbageRfid(participant, crane);
     if (mode == "garbage-pose") return garbagePose(participant, crane);
-    if (mode == "pose") return publishAll(participant, std::vector{plainPose(crane, chainage_m)});
+    if (mode == "pose")
+      return publishAll(participant, crane, std::vector{plainPose(crane, chainage_m)});
     if (mode == "status") {
       found = waitFor<monorail_ServiceStatus>(
-          participant, startup, seconds,
+          participant, "", startup, seconds,
           [&](const monorail_ServiceStatus& s) {
             return service_name == s.service && crane == s.crane_id &&
-                   s.samples_rejected >= min_rejected &&
+                   s.samples_rejected >= min_rejected && s.samples_in >= min_in &&
                    s.deadlines_missed + s.liveliness_lost >= min_noticed;
           },
           [](const monorail_ServiceStatus& s) {
@@ -165,7 +170,7 @@ int main(int argc, char** argv) {
       return;
     }
     found = waitFor<monorail_StopAdvisory>(
-        participant, startup, seconds,
+        participant, crane, startup, seconds,
         [&](const monorail_StopAdvisory& a) { return crane == a.crane_id && a.target_id[0]; },
         [](const monorail_StopAdvisory& a) {
           std::printf("target_id=%s\nphase=%d\nadvised_speed_mps=%g\n", a.target_id,

@@ -63,4 +63,10 @@ Qos topicQos(TopicKind kind) {
   return qos;
 }
 
+Qos endpointQos(TopicKind kind, const std::string& partition) {
+  Qos qos = topicQos(kind);
+  if (!partition.empty()) dds_qset_partition1(qos.get(), partition.c_str());
+  return qos;
+}
+
 }  // namespace monorail::dds

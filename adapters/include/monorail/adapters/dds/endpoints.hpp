@@ -26,6 +26,12 @@ class Topic {
   Entity topic_;
 };
 
+/// The QoS of a reader or writer of the topic in `partition`. A crane's services read and
+/// write in the partition named by its crane id, so a domain serving a fleet delivers each
+/// crane's samples only to that crane's processes; "" is the default partition (the
+/// fleet-wide ServiceStatus), "*" matches every crane's.
+Qos endpointQos(TopicKind kind, const std::string& partition);
+
 /// What went wrong on the wire, as counted by a reader's or writer's status.
 struct StatusCounts {
   std::uint64_t deadlines_missed = 0;
@@ -39,8 +45,8 @@ struct StatusCounts {
 template <typename T>
 class Writer {
  public:
-  Writer(const Participant& participant, const Topic<T>& topic) {
-    const Qos qos = topicQos(TopicTraits<T>::kKind);
+  Writer(const Participant& participant, const Topic<T>& topic, const std::string& partition) {
+    const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
     writer_ =
         Entity(check(dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr),
                      std::string("creating a writer of ") + TopicTraits<T>::kName));
@@ -79,8 +85,8 @@ std::uint32_t updateReaderStatus(dds_entity_t reader, const char* topic, StatusC
 template <typename T>
 class Reader {
  public:
-  Reader(const Participant& participant, const Topic<T>& topic) {
-    const Qos qos = topicQos(TopicTraits<T>::kKind);
+  Reader(const Participant& participant, const Topic<T>& topic, const std::string& partition) {
+    const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
     reader_ =
         Entity(check(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
                      std::string("creating a reader of ") + TopicTraits<T>::kName));
