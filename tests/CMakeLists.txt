@@ -87,3 +87,8 @@ add_test(NAME dds_garbage_and_late_joiner COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dd
 set_tests_properties(dds_garbage_and_late_joiner PROPERTIES
   TIMEOUT 120
   ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+
+# Bad service configurations: exit code 2 and a message naming file and key (tests/dds/config-test).
+add_test(NAME dds_services_refuse_bad_configuration COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/config-test)
+set_tests_properties(dds_services_refuse_bad_configuration PROPERTIES
+  TIMEOUT 60 ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin")

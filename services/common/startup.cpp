@@ -31,8 +31,11 @@ bool Startup::start(int argc, char** argv) {
   }
   settings_ = settings.value();
   if (!crane_id_.empty()) settings_.crane_id = crane_id_;
-  if (settings_.crane_id.empty()) {
-    exit_code_ = fail("service.crane_id: needed, here or by --crane");
+  // The IDL bounds the key (CraneId, string<32>); a longer one could not be sent.
+  constexpr std::size_t kMaxCraneId = sizeof(monorail_CraneId) - 1;
+  if (settings_.crane_id.empty() || settings_.crane_id.size() > kMaxCraneId) {
+    exit_code_ = fail("service.crane_id (or --crane): needed, 1 to " + std::to_string(kMaxCraneId) +
+                      " characters");
     return false;
   }
   setUpLogging(name_, settings_.log_level);

@@ -101,6 +101,9 @@ class Sim {
   }
 
   const Evaluation& evaluation() const { return evaluation_; }
+  /// Tags passed without a read, and of those the ones the navigation reported.
+  int missedTotal(double final_m) const { return countMissed(final_m, false); }
+  int missedDetected(double final_m) const { return countMissed(final_m, true); }
   /// Writes what the crane published (imu.csv, rfid.csv) and the poses it judged (poses.csv:
   /// t,chainage_m,sigma_m,truth_m) into `folder`, for reprocessing offline.
   core::Result<core::Success> recordInto(const std::string& folder) {
@@ -199,11 +202,6 @@ class Sim {
     });
   }
 
- public:
-  int missedDetected(double final_m) const { return countMissed(final_m, true); }
-  int missedTotal(double final_m) const { return countMissed(final_m, false); }
-
- private:
   /// Tags the antenna went past without a single read (and, with `reported`, that the
   /// navigation reported).
   int countMissed(double final_m, bool reported) const {
