@@ -15,7 +15,6 @@ struct TomlDocument {
   const toml::table* section(const std::string& name) const { return table[name].as_table(); }
 };
 
-/// nullopt: the key is absent; an empty inner value: present but of another type.
 template <typename T>
 std::optional<std::optional<T>> Section::value(const std::string& key) {
   known_.insert(key);
@@ -26,10 +25,9 @@ std::optional<std::optional<T>> Section::value(const std::string& key) {
     if (!node->is_number()) return std::optional<T>{};
   } else if constexpr (std::is_same_v<T, std::int64_t>) {
     if (!node->is_integer()) return std::optional<T>{};
-  } else if constexpr (std::is_same_v<T, std::string>) {
-    if (!node->is_string()) return std::optional<T>{};
   } else {
-    if (!node->is_boolean()) return std::optional<T>{};
+    static_assert(std::is_same_v<T, std::string>);
+    if (!node->is_string()) return std::optional<T>{};
   }
   return std::optional<T>{node->value<T>()};
 }
@@ -66,16 +64,6 @@ std::string Section::text(const std::string& key, const std::string& fallback) {
   if (!value) return fallback;
   if (!*value) {
     if (!error_) error_ = name_ + "." + key + ": expected a string";
-    return fallback;
-  }
-  return **value;
-}
-
-bool Section::flag(const std::string& key, bool fallback) {
-  const auto value = this->value<bool>(key);
-  if (!value) return fallback;
-  if (!*value) {
-    if (!error_) error_ = name_ + "." + key + ": expected true or false";
     return fallback;
   }
   return **value;

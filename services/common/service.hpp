@@ -30,12 +30,12 @@ class Section {
   std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t min,
                        std::int64_t max);
   std::string text(const std::string& key, const std::string& fallback);
-  bool flag(const std::string& key, bool fallback);
   /// The first problem: a wrong type, a value out of range or a key not known.
   core::Result<core::Success> finish() const;
 
  private:
-  /// The key's value as TOML text, or nullopt when the key is absent.
+  /// The key's value: nullopt when the key is absent, an empty inner value when it has
+  /// another type.
   template <typename T>
   std::optional<std::optional<T>> value(const std::string& key);
   std::shared_ptr<const TomlDocument> document_;
@@ -50,7 +50,6 @@ class Config {
   Section section(const std::string& name) const;
   /// A path in the file, relative to the file's folder.
   std::string resolve(const std::string& path) const;
-  const std::string& path() const { return path_; }
   std::string text() const;
 
  private:
