@@ -86,6 +86,12 @@ class Status {
   /// its text kept as the last error.
   void rejected(const std::string& what);
   void error(const std::string& what);
+  /// Writes one sample and counts it, or logs the failure as the last error.
+  template <typename T>
+  void send(dds::Writer<T>& writer, const T& sample) {
+    if (const std::string failed = writer.write(sample); !failed.empty()) return error(failed);
+    ++samples_out;
+  }
   void setState(monorail_ServiceState state);
   /// Publishes the heartbeat once a second of wall time, and at once after a change of state.
   void beat();

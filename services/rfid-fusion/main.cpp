@@ -101,13 +101,13 @@ class Fusion {
   void send(const core::NavigationCorrection& correction) {
     monorail_NavCorrection sample;
     dds::toDds(crane_id_, run_id_, sequence_, correction, sample);
-    write(corrections_, sample);
+    status_.send(corrections_, sample);
   }
 
   void publishPose(std::int64_t input_t_ns) {
     monorail_FusedPose pose;
     dds::toDds(crane_id_, fusion_.latest(), input_t_ns, pose);
-    write(poses_, pose);
+    status_.send(poses_, pose);
   }
 
   void publishFixes() {
@@ -117,23 +117,15 @@ class Fusion {
       spdlog::info("tag {}: innovation {:+.3f} m, NIS {:.2f}, {}", record.fix.epc,
                    record.record.innovation(0), record.record.normalised_innovation_squared,
                    record.record.accepted ? "accepted" : "rejected");
-      write(fixes_, fix);
+      status_.send(fixes_, fix);
     }
     for (const core::RfidEvent& event : fusion_.takeRfidEvents()) {
       monorail_RailFix fix;
       dds::toDds(crane_id_, event, fix);
       spdlog::warn("tag {}: {}", event.epc,
                    event.kind == core::RfidEvent::Kind::kMissedTag ? "missed" : "unknown");
-      write(fixes_, fix);
+      status_.send(fixes_, fix);
     }
-  }
-
-  template <typename W, typename T>
-  void write(W& writer, const T& sample) {
-    if (const std::string failed = writer.write(sample); !failed.empty()) {
-      return status_.error(failed);
-    }
-    ++status_.samples_out;
   }
 
   std::string crane_id_;

@@ -125,12 +125,12 @@ class Sim {
     read_tags_.insert(read.epc);
     monorail_RfidRead sample;
     dds::toDds(crane_id_, ++read_sequence_, read, sample);
-    write(reads_, sample);
+    status_.send(reads_, sample);
   }
   void publishBatch() {
     monorail_ImuBatch sample;
     dds::toDds(crane_id_, ++batch_sequence_, batch_, monorail_IMU_STATUS_OK, storage_, sample);
-    write(imu_, sample);
+    status_.send(imu_, sample);
     batch_.clear();
   }
   void publishTruth(double t_s) {
@@ -140,14 +140,7 @@ class Sim {
     sample.t_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
     sample.chainage_m = truth.value;
     sample.speed_mps = truth.first;
-    write(truth_, sample);
-  }
-  template <typename W, typename T>
-  void write(W& writer, const T& sample) {
-    if (const std::string failed = writer.write(sample); !failed.empty()) {
-      return status_.error(failed);
-    }
-    ++status_.samples_out;
+    status_.send(truth_, sample);
   }
 
   /// Standing still counts as the end of the stop only when the advice is to stop there, not
