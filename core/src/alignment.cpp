@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "monorail/core/rotation.hpp"
 #include "monorail/core/track_filter.hpp"
 
 namespace monorail::core {
@@ -14,14 +15,12 @@ using namespace error_state;
 
 /// The specific force of a still IMU must be gravity to within this fraction.
 constexpr double kStillnessTolerance = 0.01;
-/// The stand's position is known: a tight measurement that keeps the position error at zero.
-constexpr double kKnownPositionSigma_m = 1e-3;
 
 ErrorMatrix initialCovariance(const AlignmentConfig& config) {
   ErrorVector sigma;
   sigma << config.initial_tilt_sigma_rad, config.initial_tilt_sigma_rad,
       config.initial_heading_sigma_rad, Eigen::Vector3d::Constant(config.zero_velocity_sigma_mps),
-      Eigen::Vector3d::Constant(kKnownPositionSigma_m),
+      Eigen::Vector3d::Constant(config.stand_position_sigma_m),
       Eigen::Vector3d::Constant(config.gyro_bias_sigma_radps),
       Eigen::Vector3d::Constant(config.accel_bias_sigma_mps2);
   return sigma.array().square().matrix().asDiagonal();
@@ -81,7 +80,7 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
   MeasurementJacobian<3> known_position = MeasurementJacobian<3>::Zero();
   known_position.block<3, 3>(0, kPosition).setIdentity();
   const Eigen::Matrix3d known_position_noise =
-      Eigen::Matrix3d::Identity() * kKnownPositionSigma_m * kKnownPositionSigma_m;
+      Eigen::Matrix3d::Identity() * config.stand_position_sigma_m * config.stand_position_sigma_m;
   const EarthNavState stand = start;
 
   std::int64_t previous_update_ns = start.t_ns;
@@ -138,8 +137,13 @@ Result<AlignmentResult> alignStationary(std::span<const ImuSample> window,
                  std::to_string(mean_f_b.norm()) + " m/s^2; expected gravity, " +
                  std::to_string(gravity) + " m/s^2, within 1 %: the IMU was not still"};
   }
-  const Eigen::Quaterniond coarse =
+  Eigen::Quaterniond coarse =
       coarseAlignment(mean_f_b, sum_dtheta / duration_s, config.position.lat_rad);
+  if (config.rail_yaw_rad) {
+    EulerAngles euler = eulerFromQuaternion(coarse);
+    euler.yaw_rad = *config.rail_yaw_rad;
+    coarse = quaternionFromEuler(euler);
+  }
   return fineAlignment(window, coarse, config);
 }
 

@@ -108,6 +108,11 @@ Eigen::Vector3d TrackMap::tangent(double chainage_m) const {
   return (points_enu_[k + 1] - points_enu_[k]).normalized();
 }
 
+double TrackMap::yaw_rad(double chainage_m) const {
+  const Eigen::Vector3d t = tangent(chainage_m);
+  return std::atan2(t.y(), t.x());
+}
+
 double TrackMap::grade(double chainage_m) const {
   const Eigen::Vector3d t = tangent(chainage_m);
   return t.z() / t.head<2>().norm();

@@ -4,7 +4,8 @@ namespace monorail::core {
 
 TrackNavigator::TrackNavigator(const TrackMap& map, const TrackNavigatorConfig& config)
     : config_(config),
-      inertial_(config, map.position(config.init_chainage_m, 0.0, -config.hang_m)),
+      inertial_(config, map.position(config.init_chainage_m, 0.0, -config.hang_m),
+                map.yaw_rad(config.init_chainage_m)),
       fusion_(map, config) {}
 
 Result<std::optional<FusedState>> TrackNavigator::addImu(const ImuSample& sample) {

@@ -38,9 +38,12 @@ core::Result<SinsSettings> readSettings(const service::Startup& startup) {
 
 class Sins {
  public:
-  Sins(const SinsSettings& settings, const core::Geodetic& stand, dds::Participant& participant)
+  /// Aligns where the configuration says the crane stands, heading along the rail there.
+  Sins(const SinsSettings& settings, const core::TrackMap& map, dds::Participant& participant)
       : settings_(settings),
-        stand_(stand),
+        stand_(map.position(settings.navigation.navigator.init_chainage_m, 0.0,
+                            -settings.navigation.navigator.hang_m)),
+        rail_yaw_rad_(map.yaw_rad(settings.navigation.navigator.init_chainage_m)),
         imu_topic_(participant),
         state_topic_(participant),
         correction_topic_(participant),
@@ -65,7 +68,7 @@ class Sins {
 
  private:
   void restart() {
-    navigator_.emplace(settings_.navigation.navigator, stand_);
+    navigator_.emplace(settings_.navigation.navigator, stand_, rail_yaw_rad_);
     checker_ = core::ImuSampleChecker();
     run_id_ = 0;
     sequence_ = 0;
@@ -247,6 +250,7 @@ class Sins {
 
   SinsSettings settings_;
   core::Geodetic stand_;
+  double rail_yaw_rad_;
   dds::Topic<monorail_ImuBatch> imu_topic_;
   dds::Topic<monorail_NavState> state_topic_;
   dds::Topic<monorail_NavCorrection> correction_topic_;
@@ -280,11 +284,9 @@ int main(int argc, char** argv) {
   if (!settings) return startup.fail(settings.error().message);
   auto map = service::loadMap(settings.value().navigation);
   if (!map) return startup.fail(map.error().message);
-  const core::TrackNavigatorConfig& nav = settings.value().navigation.navigator;
-  const core::Geodetic stand = map.value().position(nav.init_chainage_m, 0.0, -nav.hang_m);
   startup.announce();
   return startup.run([&](dds::Participant& participant) {
-    Sins sins(settings.value(), stand, participant);
+    Sins sins(settings.value(), map.value(), participant);
     dds::WaitSet waitset(participant);
     waitset.attach(sins.imuReader());
     startup.signals().notify(waitset);

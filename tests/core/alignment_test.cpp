@@ -100,6 +100,37 @@ TEST(FineAlignment, RecoversFromAOneDegreeCoarseHeadingError) {
   EXPECT_LT(std::abs(error.heading_rad), 2.0 * limits.heading_rad);
 }
 
+TEST(Alignment, TakesTheRailsHeadingWhereEarthRateCannotGiveIt) {
+  // GIVEN a tactical MEMS IMU, whose gyro bias is of the size of Earth rate, standing 60 s on
+  // a rail whose yaw is known to 0.2 degrees
+  const StationaryOnEarth stand{kPaperSite, {0.3 * kDeg, -0.4 * kDeg, 30.0 * kDeg}};
+  const ImuErrorModel mems = ImuErrorModel::tacticalMems();
+  const auto window = stationaryWindow(stand, 60.0, mems, 5);
+  AlignmentConfig config;
+  config.position = kPaperSite;
+  config.gyro_noise_radps = mems.gyro_noise_radps;
+  config.accel_noise_mps2 = mems.accel_noise_mps2;
+  config.gyro_bias_sigma_radps = mems.deterministic.gyro.bias.norm();
+  config.accel_bias_sigma_mps2 = mems.deterministic.accel.bias.norm();
+  const auto gyrocompassed = alignStationary(window, config);
+  config.rail_yaw_rad = 30.2 * kDeg;
+  config.initial_heading_sigma_rad = 0.2 * kDeg;
+  // WHEN it aligns with the rail's yaw, and without
+  const auto railed = alignStationary(window, config);
+  ASSERT_TRUE(railed) << railed.error().message;
+  ASSERT_TRUE(gyrocompassed) << gyrocompassed.error().message;
+  // THEN gyrocompassing is degrees off, and the rail's heading holds; the tilt is as good as
+  // the accelerometer bias allows
+  const AttitudeError without =
+      attitudeError(gyrocompassed.value().state.q_nb, stand.truth(0).q_nb);
+  const AttitudeError with = attitudeError(railed.value().state.q_nb, stand.truth(0).q_nb);
+  EXPECT_GT(std::abs(without.heading_rad), 5.0 * kDeg);
+  EXPECT_LT(std::abs(with.heading_rad), 0.5 * kDeg);
+  const double tilt_limit_rad = 2.0 * mems.deterministic.accel.bias.norm() / 9.8;
+  EXPECT_LT(std::abs(with.roll_rad), tilt_limit_rad);
+  EXPECT_LT(std::abs(with.pitch_rad), tilt_limit_rad);
+}
+
 TEST(CoarseAlignment, IsExactForPerfectSensors) {
   const StationaryOnEarth stand{kPaperSite, {3.0 * kDeg, 4.0 * kDeg, 100.0 * kDeg}};
   const ImuSample sample = stand.sample(0, kPeriod_ns);

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <optional>
 #include <span>
 
 #include "monorail/core/earth.hpp"
@@ -26,11 +27,17 @@ struct AlignmentConfig {
   /// and with a prior over three times the true bias the filter was measured to trade tilt for
   /// bias (6.1e-5 rad tilt error against a 3.8e-5 rad limit).
   double accel_bias_sigma_mps2 = 2.9e-4;
-  /// 1 sigma of the zero-velocity measurement: the stand is still but the cab may sway a
-  /// little on its suspension.
+  /// 1 sigma of the zero-velocity and known-position measurements: the stand is still, but the
+  /// cab may sway on its suspension.
   double zero_velocity_sigma_mps = 1.0e-3;
+  double stand_position_sigma_m = 1.0e-3;
   double initial_tilt_sigma_rad = 1.0e-3;     ///< of the coarse solution
   double initial_heading_sigma_rad = 2.0e-2;  ///< of the coarse solution
+  /// The yaw of the rail at the stand (ENU, counter-clockwise from East), taken as the coarse
+  /// heading when given: the cab hangs from the rail and turns with it. Earth rate cannot give
+  /// the heading of a cab still swinging after a stop: its mean rate is off by more than Earth
+  /// rate (a restart after a stop was measured 57 degrees off).
+  std::optional<double> rail_yaw_rad;
 };
 
 struct AlignmentResult {
@@ -52,7 +59,8 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
                                       const Eigen::Quaterniond& initial_q_nb,
                                       const AlignmentConfig& config);
 
-/// Coarse alignment on the whole window, then fine alignment over it.
+/// Coarse alignment on the whole window (its heading the rail's when config gives it), then fine
+/// alignment over it.
 Result<AlignmentResult> alignStationary(std::span<const ImuSample> window,
                                         const AlignmentConfig& config);
 

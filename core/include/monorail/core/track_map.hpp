@@ -42,6 +42,8 @@ class TrackMap {
   /// Unit tangent of the rail (direction of increasing chainage) in the local ENU frame of the
   /// first vertex; grade (rise over run); horizontal curvature (left positive), 1/m.
   Eigen::Vector3d tangent(double chainage_m) const;
+  /// The tangent's yaw, counter-clockwise from East in the same frame.
+  double yaw_rad(double chainage_m) const;
   double grade(double chainage_m) const;
   double curvature_per_m(double chainage_m) const;
   /// The point of the rail at a chainage, or a point offset from it across (left positive)

@@ -11,6 +11,14 @@ struct TrackNavigatorConfig {
   double init_chainage_m = 0.0;        ///< where the crane stands at the start
   double init_chainage_sigma_m = 0.5;  ///< how well that is known (an RFID-era metre, or better)
   double align_s = 300.0;              ///< standing alignment at the start
+  /// How fast and far the IMU of a standing cab moves on its suspension, 1 sigma: what the
+  /// alignment's zero-velocity and known-position measurements allow. A cab swings for minutes
+  /// after a stop, and a SINS restarted then aligns on it: with 1 mm/s and 1 mm, a restart
+  /// 35 s after a stop was measured to come out 0.06 deg off in pitch and 0.45 deg in heading,
+  /// and the navigation ran metres off in the next curve; with 1 cm/s and 1 cm, 0.002 and
+  /// 0.04 deg.
+  double standing_sway_sigma_mps = 0.01;
+  double standing_sway_sigma_m = 0.01;
   enum class Compensation {
     /// From neighbouring samples (interpolated_compensation.hpp), an update every sample. Free
     /// inertial under the crane's vibration at 100 Hz it drifts 4 mm in 200 s with a perfect
@@ -47,10 +55,13 @@ struct TrackNavigatorConfig {
   double vertical_velocity_sigma_mps = 0.2;
   double constraint_interval_s = 1.0;
 
-  // Standing still: the IMU's spread over a window against its noise.
+  // Standing still: the specific force's spread over a window (InertialUpdate::stillness).
   double still_window_s = 0.5;
-  double still_threshold = 4.0;   ///< mean variance over noise variance below this: still
-  double still_speed_mps = 0.05;  ///< and the navigation's speed below this
+  double still_threshold_mps2 = 0.05;  ///< below this: still
+  double still_speed_mps = 0.05;       ///< and the navigation's speed below this
+  /// The zero-velocity update of a standing crane is along the rail only: the trolleys stand,
+  /// while the cab below sways across and heaves (the rail constraints take those). A 3-axis
+  /// update with the sway as white noise was measured to jump a parked solution by 20 cm.
   double zero_velocity_sigma_mps = 1e-3;
 
   double fix_gate = 10.83;  ///< chi-square, 1 degree of freedom, 0.1 % false rejections
