@@ -58,13 +58,13 @@ if(MONORAIL_BUILD_BENCHMARKS)
            COMMAND strapdown_bench --benchmark_min_time=0.001 --benchmark_filter=N:4)
 endif()
 
-# The services as separate processes on loopback (tests/dds/chain-test). Serial: it paces
-# simulated cranes against the wall clock and needs both cores. Not under the sanitizers,
-# which slow the chain below the pace of its simulated clock.
 # The multi-process tests' probe: publishes garbage, waits for statuses and advisories.
 add_executable(monorail-probe dds/probe.cpp)
 target_link_libraries(monorail-probe PRIVATE monorail_service)
 
+# The services as separate processes (tests/dds/*-test). Serial: they pace simulated cranes
+# against the wall clock and need both cores. Not under the sanitizers, which slow the chain
+# below the pace of its simulated clock.
 if(NOT MONORAIL_SANITIZE)
   add_test(NAME dds_sins_killed_and_restarted COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/restart-test 22)
   set_tests_properties(dds_sins_killed_and_restarted PROPERTIES
@@ -73,6 +73,11 @@ if(NOT MONORAIL_SANITIZE)
   add_test(NAME dds_two_cranes_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/chain-test 17)
   set_tests_properties(dds_two_cranes_chain PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  # Two hosts in network namespaces made by the test, joined by a veth pair (needs root).
+  add_test(NAME dds_two_hosts_netns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns-test 23)
+  set_tests_properties(dds_two_hosts_netns PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 120 SKIP_RETURN_CODE 77
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 endif()
 

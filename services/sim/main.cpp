@@ -158,7 +158,9 @@ class Sim {
       auto advisory = dds::fromDds(a);
       if (!advisory) return status_.rejected(advisory.error().message);
       last_speed_ = advisory.value().advised_speed_mps;
-      last_phase_ = advisory.value().phase;
+      // Dispatch may end the stop (and the advisor go idle) before the crane has come to rest
+      // after an overshoot: the stop's last phase is what the run ended in.
+      if (advisory.value().phase != core::StopPhase::kIdle) last_phase_ = advisory.value().phase;
       crane_.command(t_s, last_speed_);
       if (advisory.value().in_tolerance && evaluation_.target) {
         evaluation_.claimed = true;
