@@ -85,10 +85,4 @@ MeasurementJacobian<3> zeroVelocityJacobian() {
   return h;
 }
 
-MeasurementJacobian<1> alongTrackVelocityJacobian(const Eigen::Vector3d& tangent_n) {
-  MeasurementJacobian<1> h = MeasurementJacobian<1>::Zero();
-  h.block<1, 3>(0, kVelocity) = tangent_n.transpose();
-  return h;
-}
-
 }  // namespace monorail::core

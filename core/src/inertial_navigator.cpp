@@ -123,21 +123,29 @@ void InertialNavigator::correct(const EarthNavState& state, const ImuCalibration
 
 double InertialNavigator::stillness() const {
   if (still_window_.size() < 3) return std::numeric_limits<double>::infinity();
-  // The spread of the specific force beyond the sensor's white noise. A moving crane vibrates
-  // with metres per second squared; a standing cab swings for minutes after a stop with
-  // millimetres per second squared, and turns with milliradians per second, which is far above
-  // a fibre-optic gyro's noise: the rate's spread would call it moving, and the navigation
-  // of a parked crane, without its zero-velocity updates, was measured to drift a metre in
-  // 200 s.
+  // The sample variance of rate and specific force on every axis against the white noise
+  // alone: a moving crane vibrates, and a standing one shows only the sensor's noise.
   const double n = static_cast<double>(still_window_.size());
   const double period_s = secondsFromNanoseconds(sample_period_ns_);
+  Eigen::Vector3d mean_w = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean_f = Eigen::Vector3d::Zero();
-  for (const ImuSample& s : still_window_) mean_f += s.dv_b / period_s;
+  for (const ImuSample& s : still_window_) {
+    mean_w += s.dtheta_b / period_s;
+    mean_f += s.dv_b / period_s;
+  }
+  mean_w /= n;
   mean_f /= n;
+  double spread_w = 0.0;
   double spread_f = 0.0;
-  for (const ImuSample& s : still_window_) spread_f += (s.dv_b / period_s - mean_f).squaredNorm();
-  const double variance = spread_f / (3.0 * (n - 1.0));
-  return std::sqrt(std::max(0.0, variance - config_.accel_noise_mps2 * config_.accel_noise_mps2));
+  for (const ImuSample& s : still_window_) {
+    spread_w += (s.dtheta_b / period_s - mean_w).squaredNorm();
+    spread_f += (s.dv_b / period_s - mean_f).squaredNorm();
+  }
+  const double ratio_w =
+      spread_w / (3.0 * (n - 1.0)) / (config_.gyro_noise_radps * config_.gyro_noise_radps);
+  const double ratio_f =
+      spread_f / (3.0 * (n - 1.0)) / (config_.accel_noise_mps2 * config_.accel_noise_mps2);
+  return 0.5 * (ratio_w + ratio_f);
 }
 
 }  // namespace monorail::core

@@ -179,12 +179,15 @@ StopAdvisory StopAdvisor::moving(const FusedState& state, StopAdvisory advisory)
     return advisory;
   }
   // The fastest speed that can still come down to creep speed by the creep point: reaction at
-  // the present speed, then braking, v t_r + (v^2 - c^2) / 2a = d.
+  // the present speed, then braking, v t_r + (v^2 - c^2) / 2a = d. Never below creep speed:
+  // near the creep point the curve asks for less (a reaction at speed leaves no room), and a
+  // crane crawling at 2 cm/s shakes no more than one standing, so its navigation took it for
+  // standing, held its speed at zero, and lost metres.
   const double a = config_.braking_mps2;
   const double t_r = config_.reaction_delay_s;
   const double c = config_.creep_speed_mps;
   const double allowed =
-      -a * t_r + std::sqrt(a * a * t_r * t_r + c * c + 2.0 * a * braking_to_creep);
+      std::max(c, -a * t_r + std::sqrt(a * a * t_r * t_r + c * c + 2.0 * a * braking_to_creep));
   advisory.advised_speed_mps = std::min(config_.cruise_speed_mps, allowed);
   const double braking_distance =
       config_.cruise_speed_mps * t_r +

@@ -17,8 +17,8 @@ using namespace error_state;
 /// Corrections are remembered this long: a fix is applied when its burst has closed, a
 /// fraction of a second to a few seconds after the pass.
 constexpr std::int64_t kCorrectionMemory_ns = 30'000'000'000;
-/// Chi-square, 1 degree of freedom, 0.1 %: a crane wrongly judged still is not held still.
-constexpr double kZeroVelocityGate = 10.83;
+/// Chi-square, 3 degrees of freedom, 0.1 %: a crane wrongly judged still is not held still.
+constexpr double kZeroVelocityGate = 16.27;
 
 Eigen::Matrix<double, 1, 1> scalar(double value) {
   return Eigen::Matrix<double, 1, 1>(value);
@@ -86,13 +86,12 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
 
   const TrackProjection projection = map_.project(state.position);
   const double chainage = projection.chainage_m;
-  const Eigen::Vector3d tangent = map_.tangent(chainage);
-  const double speed = state.v_n.dot(tangent);
+  const double speed = state.v_n.dot(map_.tangent(chainage));
   const bool still = standingStill(speed, update.stillness);
   if (still) {
-    filter_->update<1>(scalar(speed), alongTrackVelocityJacobian(tangent),
-                       scalar(config_.zero_velocity_sigma_mps * config_.zero_velocity_sigma_mps),
-                       kZeroVelocityGate);
+    const Eigen::Matrix3d noise = Eigen::Matrix3d::Identity() * config_.zero_velocity_sigma_mps *
+                                  config_.zero_velocity_sigma_mps;
+    filter_->update<3>(state.v_n, zeroVelocityJacobian(), noise, kZeroVelocityGate);
   }
   if (secondsFromNanoseconds(state.t_ns - last_constraint_ns_) >=
       config_.constraint_interval_s - 1e-9) {
@@ -115,7 +114,7 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
 }
 
 bool TrackFusion::standingStill(double speed_mps, double stillness) const {
-  return std::abs(speed_mps) <= config_.still_speed_mps && stillness < config_.still_threshold_mps2;
+  return std::abs(speed_mps) <= config_.still_speed_mps && stillness < config_.still_threshold;
 }
 
 void TrackFusion::applyRailConstraints(const EarthNavState& state,

@@ -1,7 +1,8 @@
 // monorail-dispatch: the small dispatch client an integrator copies. It sets a StopTarget for a
 // crane (transient-local: an advisor that starts later still gets it), prints the advisories
-// it receives as their phase changes, and disposes the target when the stop is over: held in
-// tolerance or overshot for --settle seconds of sensor time, or stopped unconfirmed for
+// it receives as their phase changes and every --every seconds of sensor time, and disposes the
+// target when the stop is over: held in tolerance or overshot for --settle seconds of sensor time,
+// or stopped unconfirmed for
 // --unconfirmed seconds (the crane may still be braking, or about to creep on from short of
 // the target); or at --seconds of wall time; or at once with --cancel. Exit code 0 when held in
 // tolerance, 3 otherwise.
@@ -18,15 +19,19 @@ namespace {
 /// Follows the advisories of one target and tells when its stop is over.
 class StopWatch {
  public:
-  StopWatch(std::string crane_id, std::string target_id, double settle_s, double unconfirmed_s)
+  StopWatch(std::string crane_id, std::string target_id, double settle_s, double unconfirmed_s,
+            double every_s)
       : crane_id_(std::move(crane_id)),
         target_id_(std::move(target_id)),
         settle_s_(settle_s),
-        unconfirmed_s_(unconfirmed_s) {}
+        unconfirmed_s_(unconfirmed_s),
+        every_s_(every_s) {}
 
   void onAdvisory(const core::StopAdvisory& advisory) {
     if (advisory.target_id != target_id_) return;
-    if (advisory.phase != phase_) print(advisory);
+    const bool due =
+        every_s_ > 0.0 && core::secondsFromNanoseconds(advisory.t_ns - printed_ns_) >= every_s_;
+    if (advisory.phase != phase_ || due) print(advisory);
     phase_ = advisory.phase;
     const bool final =
         advisory.advised_speed_mps == 0.0 &&
@@ -44,7 +49,8 @@ class StopWatch {
   core::StopPhase phase() const { return phase_; }
 
  private:
-  void print(const core::StopAdvisory& a) const {
+  void print(const core::StopAdvisory& a) {
+    printed_ns_ = a.t_ns;
     std::printf("%s t %.2f s: %-9s %9.3f m to go, advised %5.2f m/s, confidence %.3f%s\n",
                 crane_id_.c_str(), core::secondsFromNanoseconds(a.t_ns), core::toString(a.phase),
                 a.distance_to_go_m, a.advised_speed_mps, a.confidence,
@@ -56,6 +62,8 @@ class StopWatch {
   std::string target_id_;
   double settle_s_;
   double unconfirmed_s_;
+  double every_s_;
+  std::int64_t printed_ns_ = 0;
   core::StopPhase phase_ = core::StopPhase::kIdle;
   core::StopPhase final_phase_ = core::StopPhase::kIdle;
   std::int64_t final_since_ns_ = 0;
@@ -82,6 +90,7 @@ int main(int argc, char** argv) {
   double seconds = 600.0;
   double settle_s = 5.0;
   double unconfirmed_s = 30.0;
+  double every_s = 10.0;
   bool cancel_only = false;
   CLI::App& app = startup.app();
   app.add_option("--target-id", target.id, "the target's id");
@@ -93,6 +102,8 @@ int main(int argc, char** argv) {
   app.add_option("--settle", settle_s, "a final phase this long (sensor time) ends the stop")
       ->check(CLI::Range(0.0, 600.0));
   app.add_option("--unconfirmed", unconfirmed_s, "stopped unconfirmed this long ends the stop")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--every", every_s, "also print an advisory this often (sensor time), 0: off")
       ->check(CLI::Range(0.0, 3600.0));
   app.add_flag("--cancel", cancel_only, "cancel the target instead of setting it");
   if (!startup.start(argc, argv)) return startup.exitCode();
@@ -119,7 +130,7 @@ int main(int argc, char** argv) {
     waitset.attach(advisories.handle());
     startup.signals().notify(waitset);
     dds::StatusCounts counts;
-    StopWatch watch(crane_id, target.id, settle_s, unconfirmed_s);
+    StopWatch watch(crane_id, target.id, settle_s, unconfirmed_s, every_s);
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (!waitset.stopping() && !watch.over() && std::chrono::steady_clock::now() < give_up) {
       waitset.wait(DDS_MSECS(200));

@@ -43,14 +43,14 @@ TEST(ErrorModel, WithErrorAndErrorBetweenAreInverse) {
 /// the rail.
 struct RailMeasurements {
   Eigen::Vector3d offsets;   ///< chainage, cross-track, vertical
-  Eigen::Vector3d velocity;  ///< along, across and up
+  Eigen::Vector2d velocity;  ///< across and up
 };
 
 RailMeasurements measureOnRail(const TrackMap& map, const EarthNavState& state,
                                const Eigen::Matrix3d& rail) {
   const TrackProjection p = map.project(state.position);
   return {{p.chainage_m, p.cross_track_m, p.vertical_m},
-          {state.v_n.dot(rail.col(0)), state.v_n.dot(rail.col(1)), state.v_n.dot(rail.col(2))}};
+          {state.v_n.dot(rail.col(1)), state.v_n.dot(rail.col(2))}};
 }
 
 TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements) {
@@ -69,7 +69,6 @@ TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements
   const MeasurementJacobian<1> along = alongTrackJacobian(rail.col(0));
   const MeasurementJacobian<2> offsets = trackConstraintJacobian(rail.col(1), rail.col(2));
   const MeasurementJacobian<2> velocity = railVelocityJacobian(rail.col(1), rail.col(2));
-  const MeasurementJacobian<1> along_velocity = alongTrackVelocityJacobian(rail.col(0));
   for (int i = 0; i < kSize; ++i) {
     // WHEN each error component is laid on the state by central differences
     const double eps = i < kVelocity ? 1e-6 : (i < kPosition ? 1e-3 : 1e-2);
@@ -78,13 +77,12 @@ TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements
     const RailMeasurements plus = measureOnRail(map, withError(truth, dx), rail);
     const RailMeasurements minus = measureOnRail(map, withError(truth, -dx), rail);
     const Eigen::Vector3d d_offsets = (plus.offsets - minus.offsets) / (2.0 * eps);
-    const Eigen::Vector3d d_velocity = (plus.velocity - minus.velocity) / (2.0 * eps);
+    const Eigen::Vector2d d_velocity = (plus.velocity - minus.velocity) / (2.0 * eps);
     // THEN the Jacobians' columns match: to 1e-4, the turn of the local level between the
     // map's origin and the state, 100 m away (1.6e-5 rad), and rounding of the projection
     EXPECT_NEAR(d_offsets(0), along(0, i), 1e-4) << "chainage, column " << i;
     EXPECT_NEAR((d_offsets.tail<2>() - offsets.col(i)).norm(), 0.0, 1e-4) << "offsets, " << i;
-    EXPECT_NEAR(d_velocity(0), along_velocity(0, i), 1e-9) << "velocity along, " << i;
-    EXPECT_NEAR((d_velocity.tail<2>() - velocity.col(i)).norm(), 0.0, 1e-9) << "velocity, " << i;
+    EXPECT_NEAR((d_velocity - velocity.col(i)).norm(), 0.0, 1e-9) << "velocity, " << i;
   }
 }
 

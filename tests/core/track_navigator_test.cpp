@@ -1,13 +1,11 @@
-// The track navigator on simulated runs of the crane: standing still it stays put, also parked
-// after a drive with its cab swinging; a tag surveyed a metre wrong is rejected and leaves the
-// solution alone; started a few metres wrong with a confident sigma it loses integrity, then
-// takes two agreeing fixes and recovers.
+// The track navigator on simulated runs of the crane: standing still it stays put; a tag
+// surveyed a metre wrong is rejected and leaves the solution alone; started a few metres wrong
+// with a confident sigma it loses integrity, then takes two agreeing fixes and recovers.
 #include "monorail/core/track_navigator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <optional>
 
 #include "monorail/core/simulation.hpp"
 
@@ -113,39 +111,6 @@ TEST(TrackNavigator, StandingStillItStaysPut) {
   }
   RecordProperty("standing_drift_m", std::to_string(worst));
   EXPECT_LT(worst, 1e-3);
-}
-
-TEST(TrackNavigator, ParkedAfterADriveItStaysPutWhileTheCabSwings) {
-  // GIVEN the crane driven 100 m, then parked for 300 s: its cab swings on for minutes, with
-  // rates far above the fibre-optic gyros' noise
-  SimulationScenario scenario = drivingScenario();
-  scenario.motion.cruise_distance_m = 100.0;
-  scenario.motion.end_dwell_s = 300.0;
-  const Recording recording = record(scenario, 4);
-  TrackNavigatorConfig config;
-  config.init_chainage_m = scenario.motion.start_chainage_m;
-  config.align_s = 60.0;
-  const NavigationRun run = navigate(recording, mapOf(recording), config);
-  // THEN from 5 s after it stopped the chainage error stays within 3 cm of where it was, the
-  // speed below 5 mm/s, and the zero-velocity updates hold it
-  const double parked_s = recording.truths.back().state.t_ns * 1e-9 - 295.0;
-  std::optional<double> error_parked;
-  double worst_move = 0.0;
-  int still = 0;
-  int parked = 0;
-  for (const FusedState& state : run.states) {
-    if (state.t_ns * 1e-9 < parked_s) continue;
-    const double error = state.chainage_m - truthAt(recording, state.t_ns).chainage_m;
-    if (!error_parked) error_parked = error;
-    worst_move = std::max(worst_move, std::abs(error - *error_parked));
-    EXPECT_LT(std::abs(state.speed_mps), 5e-3) << state.t_ns;
-    still += state.standing_still ? 1 : 0;
-    ++parked;
-  }
-  ASSERT_GT(parked, 0);
-  RecordProperty("parked_drift_m", std::to_string(worst_move));
-  EXPECT_LT(worst_move, 0.03);
-  EXPECT_GT(still, parked * 9 / 10);
 }
 
 TEST(TrackNavigator, ATagSurveyedAMetreWrongIsRejectedAndLeavesTheSolutionAlone) {

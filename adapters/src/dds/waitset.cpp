@@ -12,6 +12,10 @@ WaitSet::WaitSet(const Participant& participant)
   attach(guard_.handle());
 }
 
+WaitSet::~WaitSet() {
+  if (signals_ != nullptr) signals_->forget(*this);
+}
+
 void WaitSet::attach(dds_entity_t entity) {
   check(dds_waitset_attach(waitset_.handle(), entity, static_cast<dds_attach_t>(entity)),
         "attaching an entity to the waitset");
@@ -56,7 +60,7 @@ ShutdownSignals::ShutdownSignals() {
       const int received = sigtimedwait(&set_, nullptr, &poll);
       if (received <= 0) continue;
       signal_.store(received);
-      if (WaitSet* waitset = waitset_.load()) waitset->requestStop();
+      stopWaitSet();
       return;
     }
   });
@@ -69,8 +73,27 @@ ShutdownSignals::~ShutdownSignals() {
 }
 
 void ShutdownSignals::notify(WaitSet& waitset) {
-  waitset_.store(&waitset);
+  const std::lock_guard lock(mutex_);
+  if (waitset_ != nullptr) waitset_->signals_ = nullptr;
+  waitset_ = &waitset;
+  waitset.signals_ = this;
   if (signal_.load() > 0) waitset.requestStop();
+}
+
+void ShutdownSignals::forget(const WaitSet& waitset) {
+  const std::lock_guard lock(mutex_);
+  if (waitset_ == &waitset) waitset_ = nullptr;
+}
+
+void ShutdownSignals::stopWaitSet() {
+  const std::lock_guard lock(mutex_);
+  if (waitset_ == nullptr) return;
+  try {
+    waitset_->requestStop();
+  } catch (const DdsError&) {
+    // Nothing may escape the signal's thread. The stop is already marked; only the wake-up
+    // failed (the participant going away), and the loop sees it at its next wake.
+  }
 }
 
 }  // namespace monorail::dds

@@ -49,7 +49,5 @@ MeasurementJacobian<2> railVelocityJacobian(const Eigen::Vector3d& left_n,
                                             const Eigen::Vector3d& up_n);
 /// Standing still: the velocity itself.
 MeasurementJacobian<3> zeroVelocityJacobian();
-/// Standing on the rail: the velocity along it, t_n' dv.
-MeasurementJacobian<1> alongTrackVelocityJacobian(const Eigen::Vector3d& tangent_n);
 
 }  // namespace monorail::core

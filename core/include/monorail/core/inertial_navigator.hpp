@@ -25,9 +25,9 @@ struct InertialUpdate {
   std::int64_t input_t_ns = 0;
   Eigen::Vector3d f_n = Eigen::Vector3d::Zero();  ///< mean specific force over the update, m/s^2
   double dt_s = 0.0;
-  /// The specific force's spread over the last still_window_s beyond the accelerometers' white
-  /// noise, RMS per axis, m/s^2: millimetres per second squared standing (a cab swinging),
-  /// metres per second squared on the move. Infinite until the window holds three samples.
+  /// The IMU's spread over the last still_window_s against its white noise (mean of rate and
+  /// specific force, variance over noise variance): near 1 standing, far above on the move.
+  /// Infinite until the window holds three samples.
   double stillness = 0.0;
 };
 

@@ -55,13 +55,10 @@ struct TrackNavigatorConfig {
   double vertical_velocity_sigma_mps = 0.2;
   double constraint_interval_s = 1.0;
 
-  // Standing still: the specific force's spread over a window (InertialUpdate::stillness).
+  // Standing still: the IMU's spread over a window against its noise.
   double still_window_s = 0.5;
-  double still_threshold_mps2 = 0.05;  ///< below this: still
-  double still_speed_mps = 0.05;       ///< and the navigation's speed below this
-  /// The zero-velocity update of a standing crane is along the rail only: the trolleys stand,
-  /// while the cab below sways across and heaves (the rail constraints take those). A 3-axis
-  /// update with the sway as white noise was measured to jump a parked solution by 20 cm.
+  double still_threshold = 4.0;   ///< mean variance over noise variance below this: still
+  double still_speed_mps = 0.05;  ///< and the navigation's speed below this
   double zero_velocity_sigma_mps = 1e-3;
 
   double fix_gate = 10.83;  ///< chi-square, 1 degree of freedom, 0.1 % false rejections

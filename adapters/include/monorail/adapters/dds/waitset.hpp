@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -12,9 +13,15 @@
 
 namespace monorail::dds {
 
+class ShutdownSignals;
+
 class WaitSet {
  public:
   explicit WaitSet(const Participant& participant);
+  /// Leaves the ShutdownSignals it was given to: a signal after it is gone finds no waitset.
+  ~WaitSet();
+  WaitSet(const WaitSet&) = delete;
+  WaitSet& operator=(const WaitSet&) = delete;
   /// Wakes the wait when `entity`'s enabled status or trigger is set.
   void attach(dds_entity_t entity);
   /// Blocks up to `timeout`; returns the attached entities that woke it.
@@ -26,9 +33,11 @@ class WaitSet {
   void requestStop();
 
  private:
+  friend class ShutdownSignals;
   Entity waitset_;
   Entity guard_;
   std::atomic<bool> stopping_{false};
+  ShutdownSignals* signals_ = nullptr;
 };
 
 /// Blocks SIGINT and SIGTERM in this thread and every thread started after it (so call it
@@ -40,13 +49,18 @@ class ShutdownSignals {
   ~ShutdownSignals();
   ShutdownSignals(const ShutdownSignals&) = delete;
   ShutdownSignals& operator=(const ShutdownSignals&) = delete;
-  /// The waitset to stop on a signal; the last one set wins.
+  /// The waitset to stop on a signal; the last one set wins, until it is destroyed.
   void notify(WaitSet& waitset);
   int signalReceived() const { return signal_.load(); }
 
  private:
+  friend class WaitSet;
+  void forget(const WaitSet& waitset);
+  void stopWaitSet();
+
   sigset_t set_{};
-  std::atomic<WaitSet*> waitset_{nullptr};
+  std::mutex mutex_;  ///< the signal thread's use of waitset_ against its destruction
+  WaitSet* waitset_ = nullptr;
   std::atomic<int> signal_{0};
   std::thread waiter_;
 };
