@@ -162,7 +162,7 @@ class Sins {
       last_aligning_ns_ = last_sample_.t_ns;
       monorail_NavState state;
       dds::toDdsAligning(settings_.service.crane_id, run_id_, 0, last_sample_.t_ns, state);
-      write(state);
+      status_.send(states_, state);
     }
   }
 
@@ -171,14 +171,7 @@ class Sins {
     dds::toDds(settings_.service.crane_id, run_id_, sequence_, navigator_->samplePeriod_ns(),
                output, navigator_->calibration(), covariance_storage_, state);
     remember(sequence_, output.alignment ? output.alignment->state : output.update->state);
-    write(state);
-  }
-
-  void write(const monorail_NavState& state) {
-    if (const std::string failed = states_.write(state); !failed.empty()) {
-      return status_.error(failed);
-    }
-    ++status_.samples_out;
+    status_.send(states_, state);
   }
 
   /// Waits for the correction of update `sequence` while a fusion is matched and alive; after

@@ -104,10 +104,7 @@ class Advisor {
     last_published_ns_ = advisory.t_ns;
     monorail_StopAdvisory sample;
     dds::toDds(crane_id_, advisory, last_input_ns_, sample);
-    if (const std::string failed = advisories_.write(sample); !failed.empty()) {
-      return status_.error(failed);
-    }
-    ++status_.samples_out;
+    status_.send(advisories_, sample);
   }
 
   std::string crane_id_;
