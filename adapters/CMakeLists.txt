@@ -19,7 +19,15 @@ target_link_libraries(monorail_adapters PUBLIC monorail_core PRIVATE tomlplusplu
 find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET monorail_idl FILES "${PROJECT_SOURCE_DIR}/idl/monorail.idl"
               WARNINGS no-implicit-extensibility)
+# The IDL text goes into the library: a capture's schemas are the source of the types.
+file(READ "${PROJECT_SOURCE_DIR}/idl/monorail.idl" MONORAIL_IDL_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/idl/monorail.idl")
+configure_file(src/dds/project_topics.cpp.in project_topics.cpp @ONLY)
 add_library(monorail_dds
+  ${CMAKE_CURRENT_BINARY_DIR}/project_topics.cpp
+  src/dds/raw_cdr.cpp
+  src/dds/cdr.cpp
+  src/dds/recorded_qos.cpp
   src/dds/convert.cpp
   src/dds/endpoints.cpp
   src/dds/entity.cpp
@@ -30,3 +38,11 @@ add_library(monorail_dds
 # as an interface source, which every consumer would compile again); their header is public.
 target_include_directories(monorail_dds PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(monorail_dds PUBLIC monorail_core CycloneDDS::ddsc PRIVATE monorail_idl)
+
+# Capture files (MCAP): no DDS here, so the readers of captures (reports, tests) need none.
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+add_library(monorail_mcap src/mcap/writer.cpp src/mcap/reader.cpp)
+target_include_directories(monorail_mcap PUBLIC include)
+target_link_libraries(monorail_mcap PUBLIC monorail_core PRIVATE ZLIB::ZLIB PkgConfig::ZSTD)

@@ -7,3 +7,9 @@ foreach(service imu sins rfid-fusion stop-advisor sim dispatch)
   add_executable(monorail-${service} ${service}/main.cpp)
   target_link_libraries(monorail-${service} PRIVATE monorail_service)
 endforeach()
+
+# Capture and replay of the topics (issue 6).
+foreach(tool record replay)
+  add_executable(monorail-${tool} ${tool}/main.cpp)
+  target_link_libraries(monorail-${tool} PRIVATE monorail_service monorail_mcap)
+endforeach()

@@ -33,8 +33,9 @@ add_executable(adapter_tests
   adapters/nav_csv_test.cpp
   adapters/rfid_csv_test.cpp
   adapters/track_files_test.cpp
+  adapters/mcap_test.cpp
 )
-target_link_libraries(adapter_tests PRIVATE monorail_adapters GTest::gtest_main)
+target_link_libraries(adapter_tests PRIVATE monorail_adapters monorail_mcap GTest::gtest_main)
 gtest_discover_tests(adapter_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)

@@ -2,7 +2,12 @@
 find_package(spdlog REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
-add_library(monorail_service service.cpp startup.cpp)
-target_link_libraries(monorail_service PUBLIC monorail_dds monorail_adapters spdlog::spdlog
+# The services' logic without DDS (sins, fusion, advisor): the services host them, and
+# `monorail reprocess` runs them on a capture.
+add_library(monorail_nodes ../nodes/report.cpp ../nodes/sins_node.cpp ../nodes/fusion_node.cpp
+                           ../nodes/advisor_node.cpp)
+target_link_libraries(monorail_nodes PUBLIC monorail_dds monorail_adapters spdlog::spdlog)
+add_library(monorail_service service.cpp startup.cpp node_settings.cpp)
+target_link_libraries(monorail_service PUBLIC monorail_nodes monorail_dds monorail_adapters spdlog::spdlog
                                               CLI11::CLI11
                                        PRIVATE tomlplusplus::tomlplusplus)

@@ -167,19 +167,6 @@ Status::Status(const dds::Participant& participant, std::string service, std::st
       service_(std::move(service)),
       crane_id_(std::move(crane_id)) {}
 
-void Status::rejected(const std::string& what) {
-  ++samples_rejected;
-  if (samples_rejected <= 10 || samples_rejected % 100 == 0) {
-    spdlog::warn("rejected ({} so far): {}", samples_rejected, what);
-  }
-  last_error_ = what;
-}
-
-void Status::error(const std::string& what) {
-  spdlog::error("{}", what);
-  last_error_ = what;
-}
-
 void Status::setState(monorail_ServiceState state) {
   if (state == state_) return;
   state_ = state;
@@ -200,11 +187,12 @@ void Status::publish() {
   sample.state = state_;
   sample.samples_in = samples_in;
   sample.samples_out = samples_out;
+  sample.bytes_out = bytes_out;
   sample.samples_rejected = samples_rejected;
   sample.samples_lost = samples_lost + wire.samples_lost;
   sample.deadlines_missed = wire.deadlines_missed;
   sample.liveliness_lost = wire.liveliness_lost;
-  const std::string error = last_error_.substr(0, sizeof sample.last_error - 1);
+  const std::string error = lastError().substr(0, sizeof sample.last_error - 1);
   std::copy(error.begin(), error.end(), sample.last_error);
   if (const std::string failed = writer_.write(sample); !failed.empty()) {
     spdlog::error("{}", failed);

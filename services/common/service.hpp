@@ -15,6 +15,7 @@
 #include "monorail/adapters/dds/waitset.hpp"
 #include "monorail/core/result.hpp"
 #include "monorail/core/track_navigator_config.hpp"
+#include "../nodes/report.hpp"
 
 namespace monorail::service {
 
@@ -74,18 +75,11 @@ struct NavigationSettings {
 core::Result<NavigationSettings> readNavigationSettings(const Config& config);
 
 /// Counters and state reported on ServiceStatus.
-class Status {
+class Status : public nodes::Report {
  public:
   Status(const dds::Participant& participant, std::string service, std::string crane_id);
-  std::uint64_t samples_in = 0;
-  std::uint64_t samples_out = 0;
-  std::uint64_t samples_rejected = 0;
-  std::uint64_t samples_lost = 0;
-  dds::StatusCounts wire;  ///< the readers' statuses, summed
-  /// A bad sample: counted, logged (the first ten of each kind and then every hundredth), and
-  /// its text kept as the last error.
-  void rejected(const std::string& what);
-  void error(const std::string& what);
+  std::uint64_t bytes_out = 0;  ///< monorail-record: bytes written to the capture
+  dds::StatusCounts wire;       ///< the readers' statuses, summed
   /// Writes one sample and counts it, or logs the failure as the last error.
   template <typename T>
   void send(dds::Writer<T>& writer, const T& sample) {
@@ -103,7 +97,6 @@ class Status {
   std::string service_;
   std::string crane_id_;
   monorail_ServiceState state_ = monorail_SERVICE_STARTING;
-  std::string last_error_;
   std::chrono::steady_clock::time_point last_beat_{};
 };
 

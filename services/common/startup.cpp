@@ -52,6 +52,25 @@ void Startup::announce() const {
                config_->text());
 }
 
+void addBusOptions(CLI::App& app, BusOptions& options) {
+  app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--dds-config", options.dds_config,
+                 "Cyclone configuration (file: URI or XML); default CYCLONEDDS_URI");
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+}
+
+std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::string& name,
+                             const BusOptions& options) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  setUpLogging(name, options.log_level);
+  return std::nullopt;
+}
+
 core::Result<core::TrackMap> loadMap(const NavigationSettings& navigation) {
   return adapters::loadTrackMap(navigation.track_csv, navigation.tags_csv);
 }

@@ -57,6 +57,19 @@ class Startup {
   int exit_code_ = 0;
 };
 
+/// How a fleet-wide tool without a crane configuration (record, replay) joins the bus.
+struct BusOptions {
+  int domain = 0;
+  std::string dds_config;  ///< file: URI or XML; empty: CYCLONEDDS_URI
+  std::string log_level = "info";
+};
+void addBusOptions(CLI::App& app, BusOptions& options);
+
+/// Parses the command line of such a tool and sets up its logging; an exit code when it is to
+/// end at once (help, or a bad option).
+std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::string& name,
+                             const BusOptions& options);
+
 /// The surveyed track of [navigation].
 core::Result<core::TrackMap> loadMap(const NavigationSettings& navigation);
 

@@ -10,5 +10,9 @@ add_executable(monorail
   stop_trial_command.cpp
   sins_command.cpp
   synth_command.cpp
+  reprocess_command.cpp
+  report_command.cpp
 )
-target_link_libraries(monorail PRIVATE monorail_adapters CLI11::CLI11)
+# reprocess runs the services' nodes (monorail_service: their configuration and the CDR of
+# their topics); neither it nor report opens a DDS participant.
+target_link_libraries(monorail PRIVATE monorail_adapters monorail_service monorail_mcap CLI11::CLI11)

@@ -86,4 +86,23 @@ struct StopTrialOptions {
 };
 int runStopTrial(const StopTrialOptions& options);
 
+/// Reprocessing found outputs other than the recorded ones (with --check).
+inline constexpr int kExitDifferent = 1;
+
+struct ReprocessOptions {
+  std::string capture_path;
+  std::string config_path;  ///< the crane's configuration, as its services ran with it
+  std::string crane_id;     ///< empty: the configuration's
+  std::string out_path;     ///< empty: compare only
+  bool check = false;       ///< exit kExitDifferent unless identical
+};
+int runReprocess(const ReprocessOptions& options);
+
+struct ReportOptions {
+  std::string capture_path;
+  std::string out_dir;
+  std::string crane_id;  ///< empty: every crane of the capture
+};
+int runReport(const ReportOptions& options);
+
 }  // namespace monorail::tool

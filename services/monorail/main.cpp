@@ -1,4 +1,5 @@
-// monorail: the offline tool. Subcommands: sins, synth, simulate, paper, compare, fuse, stop-trial.
+// monorail: the offline tool. Subcommands: sins, synth, simulate, paper, compare, fuse,
+// stop-trial, reprocess, report.
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
@@ -112,6 +113,25 @@ void addStopTrial(CLI::App& app, monorail::tool::StopTrialOptions& options) {
   trial->add_option("--summary", options.summary_path, "summary (JSON)")->required();
 }
 
+void addReprocess(CLI::App& app, monorail::tool::ReprocessOptions& options) {
+  CLI::App* reprocess = app.add_subcommand(
+      "reprocess", "The SINS, fusion and advisor run again on a capture's inputs, compared");
+  reprocess->add_option("capture", options.capture_path, "capture (MCAP)")->required();
+  reprocess->add_option("--config", options.config_path, "the crane's configuration (TOML)")
+      ->required();
+  reprocess->add_option("--crane", options.crane_id, "crane id, instead of the configuration's");
+  reprocess->add_option("--out", options.out_path, "inputs and reprocessed outputs (MCAP)");
+  reprocess->add_flag("--check", options.check, "exit 1 unless identical to the recorded outputs");
+}
+
+void addReport(CLI::App& app, monorail::tool::ReportOptions& options) {
+  CLI::App* report = app.add_subcommand("report", "Plots and a summary of a capture");
+  report->add_option("capture", options.capture_path, "capture (MCAP)")->required();
+  report->add_option("--out-dir", options.out_dir, "folder for the PNG plots and report.md")
+      ->required();
+  report->add_option("--crane", options.crane_id, "only this crane");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,6 +151,10 @@ int main(int argc, char** argv) {
   addFuse(app, fuse);
   monorail::tool::StopTrialOptions stop_trial;
   addStopTrial(app, stop_trial);
+  monorail::tool::ReprocessOptions reprocess;
+  addReprocess(app, reprocess);
+  monorail::tool::ReportOptions report;
+  addReport(app, report);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -143,5 +167,7 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("paper")) return monorail::tool::runPaper(paper);
   if (app.got_subcommand("fuse")) return monorail::tool::runFuse(fuse);
   if (app.got_subcommand("stop-trial")) return monorail::tool::runStopTrial(stop_trial);
+  if (app.got_subcommand("reprocess")) return monorail::tool::runReprocess(reprocess);
+  if (app.got_subcommand("report")) return monorail::tool::runReport(report);
   return monorail::tool::runCompare(compare);
 }

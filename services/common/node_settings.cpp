@@ -1,0 +1,48 @@
+#include "node_settings.hpp"
+
+namespace monorail::service {
+
+core::Result<SinsSettings> readSinsSettings(const Config& config, const std::string& crane_id) {
+  SinsSettings settings;
+  auto navigation = readNavigationSettings(config);
+  if (!navigation) return navigation.error();
+  settings.node.crane_id = crane_id;
+  settings.node.navigator = navigation.value().navigator;
+  Section s = config.section("sins");
+  settings.correction_timeout_s = s.number("correction_timeout_s", 5.0, 0.001, 60.0);
+  settings.node.max_bridged_samples = static_cast<int>(s.integer("max_bridged_samples", 20, 0, 1000));
+  if (auto done = s.finish(); !done) return done.error();
+  return settings;
+}
+
+core::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
+                                                           const std::string& crane_id) {
+  auto navigation = readNavigationSettings(config);
+  if (!navigation) return navigation.error();
+  nodes::FusionNodeSettings settings{crane_id, navigation.value().navigator};
+  Section s = config.section("fusion");
+  settings.restart_sigma_m = s.number("restart_chainage_sigma_m", 10.0, 0.01, 1000.0);
+  if (auto done = s.finish(); !done) return done.error();
+  return settings;
+}
+
+core::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
+                                                  const std::string& crane_id) {
+  Section s = config.section("advisor");
+  AdvisorSettings settings;
+  settings.node.crane_id = crane_id;
+  core::StopAdvisorConfig& c = settings.node.advisor;
+  c.cruise_speed_mps = s.number("cruise_speed_mps", c.cruise_speed_mps, 0.01, 10);
+  c.creep_speed_mps = s.number("creep_speed_mps", c.creep_speed_mps, 0.01, 1);
+  c.braking_mps2 = s.number("braking_mps2", c.braking_mps2, 0.01, 5);
+  c.reaction_delay_s = s.number("reaction_delay_s", c.reaction_delay_s, 0, 10);
+  settings.pose_timeout_s = s.number("pose_timeout_s", settings.pose_timeout_s, 0.05, 10);
+  settings.node.rate_hz = s.number("rate_hz", settings.node.rate_hz, 1, 1000);
+  if (auto done = s.finish(); !done) return done.error();
+  if (auto valid = core::validate(c); !valid) {
+    return core::Error{"advisor." + valid.error().message};
+  }
+  return settings;
+}
+
+}  // namespace monorail::service

@@ -1,0 +1,99 @@
+#include "fusion_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "monorail/adapters/dds/convert.hpp"
+
+namespace monorail::nodes {
+
+FusionNode::FusionNode(const FusionNodeSettings& settings, const core::TrackMap& map,
+                       Report& report, FusionOutputs outputs)
+    : settings_(settings),
+      fusion_(map, settings.navigator),
+      report_(report),
+      outputs_(std::move(outputs)) {}
+
+void FusionNode::onRead(const monorail_RfidRead& read) {
+  if (std::string(read.crane_id) != settings_.crane_id) return;
+  ++report_.samples_in;
+  auto converted = dds::fromDds(read);
+  if (!converted) return report_.rejected(converted.error().message);
+  fusion_.addRead(converted.value());
+}
+
+void FusionNode::onState(const monorail_NavState& state) {
+  if (std::string(state.crane_id) != settings_.crane_id) return;
+  ++report_.samples_in;
+  if (state.mode == monorail_NAV_ALIGNING) return;
+  auto output = dds::fromDds(state);
+  if (!output) return report_.rejected(output.error().message);
+  if (output.value().alignment) return start(state, *output.value().alignment);
+  if (state.run_id != run_id_ || !fusion_.started()) {
+    return report_.rejected("NavState crane '" + settings_.crane_id + "' run " +
+                            std::to_string(state.run_id) + " sequence " +
+                            std::to_string(state.sequence_number) +
+                            ": an update of a run whose alignment was not seen");
+  }
+  if (state.sequence_number != sequence_ + 1) {
+    report_.samples_lost +=
+        state.sequence_number > sequence_ + 1 ? state.sequence_number - sequence_ - 1 : 0;
+    report_.rejected("NavState crane '" + settings_.crane_id + "': sequence " +
+                     std::to_string(state.sequence_number) + " after " + std::to_string(sequence_));
+    if (state.sequence_number <= sequence_) return;
+  }
+  sequence_ = state.sequence_number;
+  send(fusion_.update(*output.value().update));
+  publishPose(output.value().update->input_t_ns);
+  publishFixes();
+}
+
+void FusionNode::start(const monorail_NavState& state, const core::AlignmentResult& alignment) {
+  const core::TrackNavigatorConfig& config = settings_.navigator;
+  // The first alignment stands where the configuration says; a later one (the SINS started
+  // again) where the last solution was, widened by how far the crane may have moved unseen in
+  // between: braking to a stand from cruise takes it some metres on.
+  const bool again = fusion_.started();
+  const double chainage = again ? fusion_.latest().chainage_m : config.init_chainage_m;
+  const double sigma = again ? std::max(fusion_.latest().sigma_chainage_m, settings_.restart_sigma_m)
+                             : config.init_chainage_sigma_m;
+  run_id_ = state.run_id;
+  sequence_ = state.sequence_number;
+  spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_, chainage,
+               sigma);
+  send(fusion_.start(alignment, state.sample_period_ns, chainage, sigma));
+  publishPose(state.input_t_ns);
+}
+
+void FusionNode::send(const core::NavigationCorrection& correction) {
+  monorail_NavCorrection sample;
+  dds::toDds(settings_.crane_id, run_id_, sequence_, correction, sample);
+  outputs_.correction(sample);
+}
+
+void FusionNode::publishPose(std::int64_t input_t_ns) {
+  monorail_FusedPose pose;
+  dds::toDds(settings_.crane_id, fusion_.latest(), input_t_ns, pose);
+  outputs_.pose(pose);
+}
+
+void FusionNode::publishFixes() {
+  for (const core::FixRecord& record : fusion_.takeFixRecords()) {
+    monorail_RailFix fix;
+    dds::toDds(settings_.crane_id, record, fix);
+    spdlog::info("tag {}: innovation {:+.3f} m, NIS {:.2f}, {}", record.fix.epc,
+                 record.record.innovation(0), record.record.normalised_innovation_squared,
+                 record.record.accepted ? "accepted" : "rejected");
+    outputs_.fix(fix);
+  }
+  for (const core::RfidEvent& event : fusion_.takeRfidEvents()) {
+    monorail_RailFix fix;
+    dds::toDds(settings_.crane_id, event, fix);
+    spdlog::warn("tag {}: {}", event.epc,
+                 event.kind == core::RfidEvent::Kind::kMissedTag ? "missed" : "unknown");
+    outputs_.fix(fix);
+  }
+}
+
+}  // namespace monorail::nodes

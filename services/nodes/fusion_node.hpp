@@ -1,0 +1,51 @@
+#pragma once
+// The track-constrained fusion of one crane, without its DDS: NavState and RfidRead in;
+// NavCorrection, FusedPose and RailFix out. monorail-rfid-fusion hosts it on DDS;
+// reprocessing feeds it a SinsNode's states and a capture's reads.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "monorail.h"
+#include "monorail/core/track_fusion.hpp"
+#include "report.hpp"
+
+namespace monorail::nodes {
+
+struct FusionNodeSettings {
+  std::string crane_id;
+  core::TrackNavigatorConfig navigator;
+  double restart_sigma_m = 10.0;  ///< the chainage sigma when the SINS aligns anew, m
+};
+
+struct FusionOutputs {
+  std::function<void(const monorail_NavCorrection&)> correction;
+  std::function<void(const monorail_FusedPose&)> pose;
+  std::function<void(const monorail_RailFix&)> fix;
+};
+
+class FusionNode {
+ public:
+  FusionNode(const FusionNodeSettings& settings, const core::TrackMap& map, Report& report,
+             FusionOutputs outputs);
+  /// Reads are taken at the first update at or after their time, whenever they arrive.
+  void onRead(const monorail_RfidRead& read);
+  /// Each state of an update is answered at once with its correction. A new run (the SINS
+  /// aligned anew) starts the fusion again where its last solution was.
+  void onState(const monorail_NavState& state);
+
+ private:
+  void start(const monorail_NavState& state, const core::AlignmentResult& alignment);
+  void send(const core::NavigationCorrection& correction);
+  void publishPose(std::int64_t input_t_ns);
+  void publishFixes();
+
+  FusionNodeSettings settings_;
+  core::TrackFusion fusion_;
+  Report& report_;
+  FusionOutputs outputs_;
+  std::uint64_t run_id_ = 0;
+  std::uint64_t sequence_ = 0;
+};
+
+}  // namespace monorail::nodes

@@ -1,0 +1,173 @@
+// Bad samples are counted and skipped; short gaps are bridged by holding the last sample,
+// long ones start a new alignment.
+#include "sins_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <utility>
+
+#include "monorail/adapters/dds/convert.hpp"
+
+namespace monorail::nodes {
+
+SinsNode::SinsNode(const SinsNodeSettings& settings, const core::TrackMap& map, Report& report,
+                   Publish publish, Answer answer)
+    : settings_(settings),
+      stand_(map.position(settings.navigator.init_chainage_m, 0.0, -settings.navigator.hang_m)),
+      rail_yaw_rad_(map.yaw_rad(settings.navigator.init_chainage_m)),
+      report_(report),
+      publish_(std::move(publish)),
+      answer_(std::move(answer)) {
+  restart();
+}
+
+void SinsNode::restart() {
+  navigator_.emplace(settings_.navigator, stand_, rail_yaw_rad_);
+  checker_ = core::ImuSampleChecker();
+  run_id_ = 0;
+  sequence_ = 0;
+  last_aligning_ns_ = 0;
+}
+
+void SinsNode::onBatch(const monorail_ImuBatch& batch) {
+  if (std::string(batch.crane_id) != settings_.crane_id) return;
+  ++report_.samples_in;
+  if (!acceptSequence(batch.sequence_number)) return;
+  auto samples = dds::fromDds(batch);
+  if (!samples) return report_.rejected(samples.error().message);
+  for (const core::ImuSample& sample : samples.value()) onSample(sample, batch.sequence_number);
+  process();
+}
+
+/// Judges a batch's sequence number: a duplicate is skipped, a gap counted (the samples' times
+/// then tell how long it was), a number below the last is a new run of the source.
+bool SinsNode::acceptSequence(std::uint64_t sequence) {
+  const std::string at = "ImuBatch crane '" + settings_.crane_id + "': sequence " +
+                         std::to_string(sequence) + " after " + std::to_string(batch_sequence_);
+  const bool first = batch_sequence_ == 0;
+  const std::uint64_t last = std::exchange(batch_sequence_, sequence);
+  if (first || sequence == last + 1) return true;
+  if (sequence == last) {
+    report_.rejected(at + ": a duplicate, skipped");
+    return false;
+  }
+  if (sequence > last) {
+    report_.samples_lost += sequence - last - 1;
+    report_.rejected(at + ": " + std::to_string(sequence - last - 1) + " batches lost");
+  } else {
+    spdlog::warn("{}: the source started again", at);
+  }
+  return true;
+}
+
+void SinsNode::onSample(const core::ImuSample& sample, std::uint64_t sequence) {
+  const auto rejection = checker_.check(sample);
+  if (!rejection) return accept(sample);
+  const std::string sample_at = "ImuBatch crane '" + settings_.crane_id + "' sequence " +
+                                std::to_string(sequence) + " t " + std::to_string(sample.t_ns) +
+                                " ns: ";
+  const std::string at = sample_at + core::toString(rejection->fault) + ": " + rejection->detail;
+  if (rejection->fault != core::ImuFault::kGap) return report_.rejected(at);
+  const std::int64_t period = *checker_.samplePeriod_ns();
+  const std::int64_t missing = (sample.t_ns - last_sample_.t_ns) / period - 1;
+  if (missing > settings_.max_bridged_samples) {
+    report_.error(at + ": too long to bridge, aligning anew");
+    restart();
+    accept(sample);
+    return;
+  }
+  // A short gap: the crane moved on meanwhile, so the lost samples are held at the last one,
+  // which keeps the compensation's uniform time base.
+  report_.samples_lost += static_cast<std::uint64_t>(missing);
+  for (std::int64_t i = 1; i <= missing; ++i) {
+    core::ImuSample held = last_sample_;
+    held.t_ns = last_sample_.t_ns + period;
+    static_cast<void>(checker_.check(held));
+    accept(held);
+  }
+  // Bridged, the sample is judged again, now for what the gap hid (its range, say).
+  if (const auto after_gap = checker_.check(sample)) {
+    return report_.rejected(sample_at + core::toString(after_gap->fault) + ": " +
+                            after_gap->detail);
+  }
+  accept(sample);
+}
+
+void SinsNode::accept(const core::ImuSample& sample) {
+  if (run_id_ == 0) run_id_ = static_cast<std::uint64_t>(sample.t_ns);
+  last_sample_ = sample;
+  navigator_->addImu(sample);
+}
+
+void SinsNode::process() {
+  for (;;) {
+    auto output = navigator_->next();
+    if (!output) {
+      report_.error(output.error().message);
+      return restart();
+    }
+    if (!output.value()) break;
+    ++sequence_;
+    publish(*output.value());
+    answer_(sequence_);
+  }
+  if (!navigator_->aligned() && last_sample_.t_ns - last_aligning_ns_ >= 1'000'000'000) {
+    last_aligning_ns_ = last_sample_.t_ns;
+    monorail_NavState state;
+    dds::toDdsAligning(settings_.crane_id, run_id_, 0, last_sample_.t_ns, state);
+    publish_(state);
+  }
+}
+
+void SinsNode::publish(const core::InertialOutput& output) {
+  monorail_NavState state;
+  dds::toDds(settings_.crane_id, run_id_, sequence_, navigator_->samplePeriod_ns(), output,
+             navigator_->calibration(), covariance_storage_, state);
+  remember(sequence_, output.alignment ? output.alignment->state : output.update->state);
+  publish_(state);
+}
+
+SinsNode::Taken SinsNode::takeCorrection(const monorail_NavCorrection& c, std::uint64_t awaited) {
+  if (std::string(c.crane_id) != settings_.crane_id || c.run_id != run_id_) {
+    return Taken::kIgnored;
+  }
+  auto correction = dds::fromDds(c);
+  if (!correction) {
+    report_.rejected(correction.error().message);
+    return Taken::kIgnored;
+  }
+  core::ImuCalibration calibration = navigator_->calibration();
+  calibration.gyro.bias = correction.value().calibration.gyro.bias;
+  calibration.accel.bias = correction.value().calibration.accel.bias;
+  if (c.sequence_number == awaited) {
+    navigator_->correct(correction.value().state, calibration);
+    return Taken::kAnswered;
+  }
+  takeLate(c.sequence_number, correction.value().state, calibration);
+  return Taken::kLate;
+}
+
+/// Remembers what update `sequence` published, for a correction that comes late.
+void SinsNode::remember(std::uint64_t sequence, const core::EarthNavState& state) {
+  published_.push_back({sequence, state});
+  while (published_.size() > kRemembered) published_.pop_front();
+}
+
+void SinsNode::takeLate(std::uint64_t sequence, const core::EarthNavState& corrected,
+                        const core::ImuCalibration& calibration) {
+  for (const auto& [published_sequence, answered] : published_) {
+    if (published_sequence != sequence) continue;
+    navigator_->correct(core::applyLateCorrection(navigator_->state(), answered, corrected),
+                        calibration);
+    ++late_corrections_;
+    if (late_corrections_ <= 10 || late_corrections_ % 1000 == 0) {
+      spdlog::warn("correction of update {} came late ({} so far): taken as a change of now",
+                   sequence, late_corrections_);
+    }
+    return;
+  }
+  report_.rejected("NavCorrection of update " + std::to_string(sequence) +
+                   " came too late to be taken");
+}
+
+}  // namespace monorail::nodes

@@ -1,0 +1,97 @@
+// Checks a capture with MCAP readers that are not ours: @mcap/core's stream reader (every
+// record, chunk CRCs) and indexed reader (summary, chunk and message indexes, CRCs again), and
+// decodes every data message with the IDL schema the file carries (@foxglove/omgidl-*).
+// Prints one JSON object: message counts per topic and what was checked; exits 1 on a problem.
+//   node validate.mjs FILE.mcap [--expect TOPIC.FIELD=VALUE ...] [--min TOPIC=COUNT ...]
+// --expect: some message of TOPIC has FIELD equal to VALUE (numbers compared exactly).
+import { readFile } from "node:fs/promises";
+import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { crc32 } from "@foxglove/crc";
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
+import { decompress } from "fzstd";
+
+const [path, ...rest] = process.argv.slice(2);
+const expectations = [];
+const minimums = [];
+for (let i = 0; i < rest.length; i += 2) {
+  const [topicField, value] = rest[i + 1].split("=");
+  if (rest[i] === "--expect") {
+    const dot = topicField.indexOf(".");
+    expectations.push({ topic: topicField.slice(0, dot), field: topicField.slice(dot + 1), value, met: false });
+  } else if (rest[i] === "--min") {
+    minimums.push({ topic: topicField, count: Number(value) });
+  } else {
+    throw new Error(`unknown option ${rest[i]}`);
+  }
+}
+
+const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
+const bytes = new Uint8Array(await readFile(path));
+const problems = [];
+
+// 1. Front to back, every record, CRCs checked; the data section's CRC recomputed.
+const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+stream.append(bytes);
+const streamCounts = new Map();
+const channels = new Map();
+const schemas = new Map();
+let dataEnd, footer, dataEndOffset = 0, offset = 8;
+for (let record; (record = stream.nextRecord()); ) {
+  if (record.type === "Schema") schemas.set(record.id, record);
+  if (record.type === "Channel") channels.set(record.id, record);
+  if (record.type === "Message") streamCounts.set(record.channelId, (streamCounts.get(record.channelId) ?? 0) + 1);
+  if (record.type === "DataEnd") dataEnd = record;
+  if (record.type === "Footer") footer = record;
+}
+if (!stream.done()) problems.push("stream reader: the file does not end where MCAP ends");
+if (!dataEnd || !footer) problems.push("stream reader: no data end or footer");
+// The data end record: opcode, length 4, CRC; it follows everything the data CRC covers.
+const summaryStart = footer ? Number(footer.summaryStart) : 0;
+dataEndOffset = summaryStart - 13;
+if (dataEnd && dataEnd.dataSectionCrc !== 0 && crc32(bytes.subarray(0, dataEndOffset)) !== dataEnd.dataSectionCrc) {
+  problems.push("data section CRC mismatch");
+}
+
+// 2. Through the summary and indexes.
+const readable = {
+  size: async () => BigInt(bytes.length),
+  read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
+};
+const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+const readers = new Map();
+const topicCounts = {};
+let indexedCount = 0;
+for await (const message of indexed.readMessages({ validateCrcs: true })) {
+  ++indexedCount;
+  const channel = indexed.channelsById.get(message.channelId);
+  topicCounts[channel.topic] = (topicCounts[channel.topic] ?? 0) + 1;
+  if (channel.metadata.get("monorail.sample") !== "data") continue;
+  // 3. Decoded with the schema the file carries.
+  let reader = readers.get(channel.schemaId);
+  if (!reader) {
+    const schema = indexed.schemasById.get(channel.schemaId);
+    reader = new MessageReader(schema.name, parseIDL(new TextDecoder().decode(schema.data)));
+    readers.set(channel.schemaId, reader);
+  }
+  const decoded = reader.readMessage(message.data);
+  for (const e of expectations) {
+    if (e.met || e.topic !== channel.topic) continue;
+    const actual = decoded[e.field];
+    e.met = typeof actual === "number" || typeof actual === "bigint" ? Number(actual) === Number(e.value) : String(actual) === e.value;
+  }
+}
+const streamTotal = [...streamCounts.values()].reduce((a, b) => a + b, 0);
+if (streamTotal !== indexedCount) problems.push(`stream reader read ${streamTotal} messages, indexed reader ${indexedCount}`);
+if (indexed.statistics && Number(indexed.statistics.messageCount) !== indexedCount) {
+  problems.push(`statistics say ${indexed.statistics.messageCount} messages, ${indexedCount} read`);
+}
+for (const e of expectations) if (!e.met) problems.push(`no ${e.topic} with ${e.field} = ${e.value}`);
+for (const m of minimums) {
+  if ((topicCounts[m.topic] ?? 0) < m.count) problems.push(`${m.topic}: ${topicCounts[m.topic] ?? 0} messages, expected at least ${m.count}`);
+}
+console.log(JSON.stringify({
+  file: path, messages: indexedCount, chunks: indexed.chunkIndexes.length, channels: indexed.channelsById.size,
+  schemas: indexed.schemasById.size, topics: topicCounts, expectations_met: expectations.length, problems,
+}, null, 1));
+process.exit(problems.length === 0 ? 0 : 1);
