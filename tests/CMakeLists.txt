@@ -82,6 +82,21 @@ if(NOT MONORAIL_SANITIZE)
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 endif()
 
+# Capture, replay, reprocessing and reports end to end (tests/capture/capture-test), judged
+# with @mcap/core: paced like the chain test, so not under the sanitizers.
+if(NOT MONORAIL_SANITIZE)
+  add_test(NAME capture_record_replay_reprocess COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/capture/capture-test 26)
+  set_tests_properties(capture_record_replay_reprocess PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 240
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+endif()
+
+# The golden capture (tests/golden/README.md): the nodes, run offline on its inputs, give its
+# outputs byte for byte. Any change of the numerics fails it until it is taken in on purpose.
+add_test(NAME golden_reprocess
+         COMMAND monorail reprocess ${CMAKE_CURRENT_SOURCE_DIR}/golden/demo.mcap
+                 --config ${CMAKE_CURRENT_SOURCE_DIR}/golden/crane.toml --check)
+
 # Garbage on every input, and a late-joining advisor (tests/dds/garbage-test): not paced, so
 # it runs under the sanitizers too, each build on a domain of its own.
 if(MONORAIL_SANITIZE)

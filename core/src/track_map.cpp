@@ -66,6 +66,10 @@ Result<TrackMap> TrackMap::build(std::vector<TrackVertex> vertices, std::vector<
 TrackMap::TrackMap(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> tags)
     : vertices_(std::move(vertices)), tags_(std::move(tags)), frame_(vertices_.front().position) {
   for (const TrackVertex& vertex : vertices_) points_enu_.push_back(frame_.enu(vertex.position));
+  for (std::size_t k = 0; k + 1 < points_enu_.size(); ++k) {
+    segment_centres_enu_.push_back(0.5 * (points_enu_[k] + points_enu_[k + 1]));
+    segment_radii_m_.push_back(0.5 * (points_enu_[k + 1] - points_enu_[k]).norm());
+  }
   for (std::size_t i = 0; i < tags_.size(); ++i) tag_index_.emplace(tags_[i].epc, i);
 }
 
@@ -84,22 +88,36 @@ std::size_t TrackMap::segmentAt(double chainage_m) const {
 
 TrackProjection TrackMap::project(const Geodetic& position) const {
   const Eigen::Vector3d p = frame_.enu(position);
-  TrackProjection best;
+  // The nearest segment first; its rail frame once, after (the fusion projects twice an update).
+  std::size_t best_k = 0;
+  double best_fraction = 0.0;
+  Eigen::Vector3d best_offset = Eigen::Vector3d::Zero();
   double best_distance = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k + 1 < points_enu_.size(); ++k) {
+    // Every point of the segment is within its radius of its centre, so a segment whose
+    // centre is farther than the best distance plus the radius cannot be nearer. The 1 nm
+    // margin keeps rounding from ever skipping the segment the full test would take.
+    const double reach = best_distance + segment_radii_m_[k] + 1e-9;
+    if ((p - segment_centres_enu_[k]).squaredNorm() > reach * reach) continue;
     const Eigen::Vector3d a = points_enu_[k];
     const Eigen::Vector3d chord = points_enu_[k + 1] - a;
     const double fraction = std::clamp((p - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
     const Eigen::Vector3d offset = p - (a + fraction * chord);
-    if (offset.norm() < best_distance) {
-      best_distance = offset.norm();
-      const Eigen::Matrix3d rail = railFrameOf(chord.normalized());
-      best.chainage_m = vertices_[k].chainage_m +
-                        fraction * (vertices_[k + 1].chainage_m - vertices_[k].chainage_m);
-      best.cross_track_m = offset.dot(rail.col(1));
-      best.vertical_m = offset.dot(rail.col(2));
+    const double distance = offset.norm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best_k = k;
+      best_fraction = fraction;
+      best_offset = offset;
     }
   }
+  const Eigen::Matrix3d rail =
+      railFrameOf((points_enu_[best_k + 1] - points_enu_[best_k]).normalized());
+  TrackProjection best;
+  best.chainage_m = vertices_[best_k].chainage_m +
+                    best_fraction * (vertices_[best_k + 1].chainage_m - vertices_[best_k].chainage_m);
+  best.cross_track_m = best_offset.dot(rail.col(1));
+  best.vertical_m = best_offset.dot(rail.col(2));
   return best;
 }
 

@@ -1,5 +1,7 @@
 #include "startup.hpp"
 
+#include <cstdlib>
+
 #include "monorail/adapters/track_files.hpp"
 
 namespace monorail::service {
@@ -66,6 +68,16 @@ std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::st
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  // Never Cyclone's default configuration (multicast on every interface): the network is
+  // chosen on purpose, as the services' configuration files do.
+  if (options.dds_config.empty() && std::getenv("CYCLONEDDS_URI") == nullptr) {
+    std::fprintf(stderr,
+                 "%s: no DDS configuration: give --dds-config or set CYCLONEDDS_URI "
+                 "(deploy/cyclonedds-loopback.xml on one machine, deploy/cyclonedds-mine.xml "
+                 "on the mine network)\n",
+                 name.c_str());
+    return 2;
   }
   setUpLogging(name, options.log_level);
   return std::nullopt;

@@ -4,6 +4,10 @@
 // capture the two agree bit for bit; a difference is a change of the numerics, or an input
 // the services saw in another order than recorded.
 //
+// The SINS may have missed the first batches the recorder received (its reader matched the
+// IMU's writer later, at start-up): reprocessing starts at the batch where the recorded SINS
+// run started, whose id is the time of its first sample.
+//
 // Order of the inputs, as the services see them: the IMU batches in the order received; a tag
 // read before the first batch that reaches its time (the fusion takes reads at the first
 // update at or after their time); a stop target between the two poses it came between at the
@@ -313,6 +317,7 @@ int runReprocess(const ReprocessOptions& options) {
   std::vector<dds::Decoded<monorail_RfidRead>> reads;
   std::vector<TimedTarget> targets;
   std::optional<std::int64_t> last_pose_ns;
+  std::optional<std::uint64_t> first_run_id;
   std::uint64_t bad_inputs = 0;
   const auto bad = [&](const std::string& topic, const mcap::Message& m, const core::Error& e) {
     if (++bad_inputs <= 10) {
@@ -322,9 +327,12 @@ int runReprocess(const ReprocessOptions& options) {
     }
   };
   for (const mcap::Message& m : capture.value().messages) {
-    if (const auto out = channels.outputs.find(m.channel_id);
-        out != channels.outputs.end() && out->second == "FusedPose") {
-      if (auto pose = dds::decode<monorail_FusedPose>(m.data)) last_pose_ns = pose.value()->t_ns;
+    if (const auto out = channels.outputs.find(m.channel_id); out != channels.outputs.end()) {
+      if (out->second == "FusedPose") {
+        if (auto pose = dds::decode<monorail_FusedPose>(m.data)) last_pose_ns = pose.value()->t_ns;
+      } else if (out->second == "NavState" && !first_run_id) {
+        if (auto state = dds::decode<monorail_NavState>(m.data)) first_run_id = state.value()->run_id;
+      }
       continue;
     }
     const auto in = channels.inputs.find(m.channel_id);
@@ -341,7 +349,7 @@ int runReprocess(const ReprocessOptions& options) {
   Chain chain(settings.value());
   chain.setReads(std::move(reads));
   chain.setTargets(std::move(targets));
-  std::size_t batches = 0;
+  std::size_t batches = 0, skipped = 0;
   for (const mcap::Message& m : capture.value().messages) {
     const auto in = channels.inputs.find(m.channel_id);
     if (in == channels.inputs.end() || in->second != "ImuBatch" ||
@@ -353,12 +361,16 @@ int runReprocess(const ReprocessOptions& options) {
       bad(in->second, m, batch.error());
       continue;
     }
+    if (first_run_id && batch.value()->sensor_t_ns < static_cast<std::int64_t>(*first_run_id)) {
+      ++skipped;
+      continue;
+    }
     chain.onBatch(*batch.value(), m.log_time_ns);
     ++batches;
   }
-  std::printf("crane %s: %zu IMU batches reprocessed, %llu inputs undecodable, %llu rejected by "
-              "the nodes\n",
-              crane.c_str(), batches, static_cast<unsigned long long>(bad_inputs),
+  std::printf("crane %s: %zu IMU batches reprocessed (%zu before the SINS's first run left out), "
+              "%llu inputs undecodable, %llu rejected by the nodes\n",
+              crane.c_str(), batches, skipped, static_cast<unsigned long long>(bad_inputs),
               static_cast<unsigned long long>(chain.rejected()));
   const bool same = compare(recorded, chain.outputs());
   if (!options.out_path.empty()) {

@@ -2,7 +2,8 @@
 // deserialised. A channel per topic, writer partition and kind of sample (data, or the key of a
 // dispose or unregister), with the writer's QoS in its metadata; the schema is the IDL text.
 // Log time is the wall clock at reception; publish time the sample's source timestamp. A chunk
-// is closed, and synced to the disk, once a second: a crash loses at most the last second.
+// is closed, and synced to the disk, every half second (--chunk-seconds): a crash or a power
+// loss loses at most the last second.
 // Reports on ServiceStatus (monorail-record, fleet-wide): samples in and out, bytes, losses.
 #include <chrono>
 #include <cstdio>
@@ -22,7 +23,7 @@ struct RecordOptions {
   bool all = false;
   double split_mb = 0;         ///< 0: one file
   double split_seconds = 0;    ///< 0: one file
-  double chunk_seconds = 1.0;  ///< a chunk is closed once this old (wall), s
+  double chunk_seconds = 0.5;  ///< a chunk is closed once this old (wall), s
   std::string compression = "zstd";
   double seconds = 0;  ///< 0: until SIGINT or SIGTERM
   service::BusOptions bus;

@@ -22,6 +22,7 @@ struct ReplayOptions {
   double start_offset_s = 0;
   bool loop = false;
   double wait_for_readers_s = 5.0;
+  int readers = 1;  ///< each writer waits for this many readers
   service::BusOptions bus;
 };
 
@@ -62,7 +63,7 @@ class Replayer {
     return core::Success{};
   }
 
-  /// Waits until every writer has a reader, at most wait_for_readers_s.
+  /// Waits until every writer has `readers` readers, at most wait_for_readers_s.
   void waitForReaders(dds::WaitSet& waitset) {
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration<double>(options_.wait_for_readers_s);
@@ -71,11 +72,21 @@ class Replayer {
       for (const auto& [key, writer] : writers_) {
         dds_publication_matched_status_t status{};
         dds::check(dds_get_publication_matched_status(writer.handle(), &status), "matched status");
-        if (status.current_count == 0) alone.push_back(key.first + " (" + key.second + ")");
+        if (static_cast<int>(status.current_count) < options_.readers) {
+          alone.push_back(key.first + " (" + key.second + ")");
+        }
       }
-      if (alone.empty() || waitset.stopping()) return;
+      if (alone.empty() || waitset.stopping()) {
+        // A writer sees a reader before the reader has seen the writer; what is written in
+        // between, a volatile reader never gets. Discovery on one network settles well within
+        // this.
+        if (!writers_.empty()) waitset.wait(DDS_MSECS(500));
+        return;
+      }
       if (std::chrono::steady_clock::now() >= deadline) {
-        for (const std::string& name : alone) spdlog::warn("no reader of {}: replaying anyway", name);
+        for (const std::string& name : alone) {
+          spdlog::warn("fewer than {} readers of {}: replaying anyway", options_.readers, name);
+        }
         return;
       }
       waitset.wait(DDS_MSECS(50));
@@ -206,6 +217,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for-readers", options.wait_for_readers_s,
                  "wait this long for every writer to meet a reader, s")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--readers", options.readers, "readers each writer waits for (default 1)")
+      ->check(CLI::Range(1, 100));
   service::addBusOptions(app, options.bus);
   if (auto done = service::startTool(app, argc, argv, "monorail-replay", options.bus)) return *done;
   try {

@@ -28,6 +28,7 @@ struct SimOptions {
   int batch = 1;
   double max_seconds = 1200.0;
   double settle_s = 5.0;
+  int wait_readers = 1;  ///< of its IMU and RFID topics, before the clock starts
   std::string result_path;
 };
 
@@ -70,6 +71,7 @@ class Sim {
   /// Runs until the stop is over, the time is up or `stopping` says so; the final chainage.
   double run(const dds::WaitSet& stopping) {
     status_.setState(monorail_SERVICE_RUNNING);
+    waitForReaders(stopping);
     const auto start = std::chrono::steady_clock::now();
     double at_rest_since_s = -1.0;
     bool moved = false;
@@ -98,6 +100,23 @@ class Sim {
     }
     status_.setState(monorail_SERVICE_STOPPING);
     return crane_.truth(crane_.drivenUntil_s()).value;
+  }
+
+  /// A device starts whenever it is switched on; the simulated one waits (10 s at most) until
+  /// its readers are there, so that the navigation sees it from the first sample and a run
+  /// can be reprocessed and replayed exactly (the SINS and a recorder: two readers).
+  void waitForReaders(const dds::WaitSet& stopping) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (imu_.matchedReaders() < options_.wait_readers ||
+           reads_.matchedReaders() < options_.wait_readers) {
+      if (stopping.stopping()) return;
+      if (std::chrono::steady_clock::now() >= until) {
+        spdlog::warn("{} readers of ImuBatch and {} of RfidRead after 10 s, {} awaited: starting",
+                     imu_.matchedReaders(), reads_.matchedReaders(), options_.wait_readers);
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
 
   const Evaluation& evaluation() const { return evaluation_; }
@@ -290,6 +309,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-seconds", options.max_seconds, "simulated time at most")
       ->check(CLI::Range(1.0, 1e6));
   app.add_option("--result", options.result_path, "the stop's result (JSON)");
+  app.add_option("--wait-readers", options.wait_readers,
+                 "readers of ImuBatch and RfidRead to wait for before starting (10 s at most)")
+      ->check(CLI::Range(0, 100));
   app.add_option("--record-dir", record_dir,
                  "write what the crane published and the poses it judged here (CSV)");
   app.add_option("--survey-out", survey_out,

@@ -4,6 +4,9 @@
 // Prints one JSON object: message counts per topic and what was checked; exits 1 on a problem.
 //   node validate.mjs FILE.mcap [--expect TOPIC.FIELD=VALUE ...] [--min TOPIC=COUNT ...]
 // --expect: some message of TOPIC has FIELD equal to VALUE (numbers compared exactly).
+//   node validate.mjs FILE.mcap --cut-short
+// A file whose writer died (no summary): the stream reader's messages up to where it stops,
+// and the last log time (ns) among them.
 import { readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32 } from "@foxglove/crc";
@@ -11,7 +14,9 @@ import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import { decompress } from "fzstd";
 
+const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
 const [path, ...rest] = process.argv.slice(2);
+if (rest[0] === "--cut-short") await cutShort(path);
 const expectations = [];
 const minimums = [];
 for (let i = 0; i < rest.length; i += 2) {
@@ -26,7 +31,6 @@ for (let i = 0; i < rest.length; i += 2) {
   }
 }
 
-const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
 const bytes = new Uint8Array(await readFile(path));
 const problems = [];
 
@@ -95,3 +99,20 @@ console.log(JSON.stringify({
   schemas: indexed.schemasById.size, topics: topicCounts, expectations_met: expectations.length, problems,
 }, null, 1));
 process.exit(problems.length === 0 ? 0 : 1);
+
+async function cutShort(path) {
+  const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+  stream.append(new Uint8Array(await readFile(path)));
+  let messages = 0, last = 0n, error = "";
+  try {
+    for (let record; (record = stream.nextRecord()); ) {
+      if (record.type !== "Message") continue;
+      ++messages;
+      if (record.logTime > last) last = record.logTime;
+    }
+  } catch (e) {
+    error = String(e.message ?? e);
+  }
+  console.log(JSON.stringify({ file: path, messages, last_log_time_ns: last.toString(), ended: stream.done(), error }));
+  process.exit(messages > 0 ? 0 : 1);
+}

@@ -70,6 +70,10 @@ class TrackMap {
   std::unordered_map<std::string, std::size_t> tag_index_;
   LocalFrame frame_;
   std::vector<Eigen::Vector3d> points_enu_;  ///< the vertices in the local frame
+  /// Per segment, the sphere around it (centre, radius): a bound that spares project() the
+  /// segments that cannot be the nearest.
+  std::vector<Eigen::Vector3d> segment_centres_enu_;
+  std::vector<double> segment_radii_m_;
 };
 
 }  // namespace monorail::core
