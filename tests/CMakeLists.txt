@@ -38,6 +38,11 @@ add_executable(adapter_tests
 target_link_libraries(adapter_tests PRIVATE monorail_adapters monorail_mcap GTest::gtest_main)
 gtest_discover_tests(adapter_tests DISCOVERY_MODE PRE_TEST)
 
+# The DDS edge's codecs for captures (CDR, recorded QoS, replay keys): no participant needed.
+add_executable(capture_codec_tests adapters/capture_codec_test.cpp)
+target_link_libraries(capture_codec_tests PRIVATE monorail_dds GTest::gtest_main)
+gtest_discover_tests(capture_codec_tests DISCOVERY_MODE PRE_TEST)
+
 add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE monorail_adapters GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE MONORAIL_TOOL="$<TARGET_FILE:monorail>")

@@ -11,7 +11,9 @@
 // Order of the inputs, as the services see them: the IMU batches in the order received; a tag
 // read before the first batch that reaches its time (the fusion takes reads at the first
 // update at or after their time); a stop target between the two poses it came between at the
-// recorder. Advisories of standing still for want of poses (STOP_NO_POSE) come from the
+// recorder, or, where the recorded advice shows it, at the pose at which the advice changed
+// target (the advisor's own order of the two, which a loaded machine can make differ from the
+// recorder's). Advisories of standing still for want of poses (STOP_NO_POSE) come from the
 // advisor's wall clock, not from the inputs: they are left out of the comparison.
 #include <cstdio>
 #include <map>
@@ -94,11 +96,49 @@ Channels classify(const mcap::Contents& capture, const std::string& crane) {
   return channels;
 }
 
+/// A stop target or its end, and when the advisor took it: at the pose whose recorded advisory
+/// first shows the change of target, or else after the pose the recorder received before it.
 struct TimedTarget {
   const mcap::Message* message;
   dds::SampleKind kind;
   std::optional<std::int64_t> after_pose_ns;  ///< the last recorded pose received before it
+  std::optional<std::int64_t> at_pose_ns;     ///< the pose its change of advice shows
+  bool dueAt(std::int64_t pose_ns) const {
+    if (at_pose_ns) return pose_ns >= *at_pose_ns;
+    return !after_pose_ns || *after_pose_ns < pose_ns;
+  }
 };
+
+/// The poses at which the recorded advice changed target: (pose time, new target id).
+std::vector<std::pair<std::int64_t, std::string>> targetChanges(
+    const std::vector<const mcap::Message*>& advisories) {
+  std::vector<std::pair<std::int64_t, std::string>> changes;
+  std::string current;
+  for (const mcap::Message* m : advisories) {
+    auto advisory = dds::decode<monorail_StopAdvisory>(m->data);
+    if (!advisory || advisory.value()->target_id == current) continue;
+    current = advisory.value()->target_id;
+    changes.emplace_back(advisory.value()->t_ns, current);
+  }
+  return changes;
+}
+
+/// Places each target at the recorded change of advice it caused, in order.
+void timeTargets(std::vector<TimedTarget>& targets,
+                 const std::vector<std::pair<std::int64_t, std::string>>& changes) {
+  std::size_t next = 0;
+  for (TimedTarget& target : targets) {
+    const auto key = dds::leadingStrings(target.message->data, 2);
+    if (!key) continue;
+    const std::string becomes = target.kind == dds::SampleKind::kData ? (*key)[1] : "";
+    for (std::size_t i = next; i < changes.size(); ++i) {
+      if (changes[i].second != becomes) continue;
+      target.at_pose_ns = changes[i].first;
+      next = i + 1;
+      break;
+    }
+  }
+}
 
 /// Runs the three nodes of one crane as the services do, with the fusion answering the SINS
 /// directly.
@@ -151,8 +191,7 @@ class Chain {
   void onPose(const monorail_FusedPose& pose) {
     record("FusedPose", dds::encode(pose));
     // The targets that reached the advisor before this pose: after the pose received before.
-    while (next_target_ < targets_.size() &&
-           (!targets_[next_target_].after_pose_ns || *targets_[next_target_].after_pose_ns < pose.t_ns)) {
+    while (next_target_ < targets_.size() && targets_[next_target_].dueAt(pose.t_ns)) {
       applyTarget(targets_[next_target_++]);
     }
     advisor_.onPose(pose);
@@ -342,8 +381,11 @@ int runReprocess(const ReprocessOptions& options) {
       if (read) reads.push_back(std::move(read).value());
       else bad(in->second, m, read.error());
     } else if (in->second == "StopTarget") {
-      targets.push_back({&m, channels.kinds.at(m.channel_id), last_pose_ns});
+      targets.push_back({&m, channels.kinds.at(m.channel_id), last_pose_ns, std::nullopt});
     }
+  }
+  if (const auto advisories = recorded.find("StopAdvisory"); advisories != recorded.end()) {
+    timeTargets(targets, targetChanges(advisories->second));
   }
 
   Chain chain(settings.value());

@@ -203,9 +203,12 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
     t.topic = dds::Entity(dds::check(
         dds_create_topic(participant.handle(), info.descriptor, info.name, topic_qos.get(), nullptr),
         std::string("creating topic ") + info.name));
-    // Every crane's partition, and the default one; the topic's own QoS, so nothing a writer
-    // sends is dropped here unseen (a writer waits for the recorder as for any reader).
+    // Every crane's partition, and the default one; the topic's own QoS, but the whole history:
+    // a recorder behind the writers must not drop the topics kept to the last 64 (FusedPose,
+    // StopAdvisory) from its own queue unseen. A reliable writer's own history still bounds
+    // what it can resend; what it cannot, DDS reports as lost, and the recorder counts it.
     const dds::Qos reader_qos = dds::endpointQos(info.kind, "*");
+    dds_qset_history(reader_qos.get(), DDS_HISTORY_KEEP_ALL, 0);
     t.reader = dds::Entity(dds::check(
         dds_create_reader(participant.handle(), t.topic.handle(), reader_qos.get(), nullptr),
         std::string("creating a reader of ") + info.name));

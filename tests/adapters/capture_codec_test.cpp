@@ -1,0 +1,126 @@
+// The CDR codec, the recorded-QoS metadata and the key reader of replay: what comes out of a
+// capture is checked, and bad bytes or metadata are errors that say what, never a crash.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "monorail/adapters/dds/cdr.hpp"
+#include "monorail/adapters/dds/endpoints.hpp"
+#include "monorail/adapters/dds/raw_cdr.hpp"
+
+namespace monorail::dds {
+namespace {
+
+monorail_FusedPose pose() {
+  monorail_FusedPose p{};
+  std::strcpy(p.crane_id, "crane-7");
+  p.t_ns = 123'456'789;
+  p.status = monorail_POSE_NAVIGATING;
+  p.chainage_m = 375.825;
+  p.sigma_chainage_m = 0.012;
+  p.q_nb[0] = 1.0;
+  return p;
+}
+
+TEST(CdrCodec, AFusedPoseRoundTripsBitForBit) {
+  const monorail_FusedPose sent = pose();
+  const std::vector<std::uint8_t> cdr = encode(sent);
+  // XCDR1 little endian, padded to 4 with the padding's length in the options.
+  ASSERT_GE(cdr.size(), 4u);
+  EXPECT_EQ(cdr[1], 0x01);
+  EXPECT_EQ(cdr.size() % 4, 0u);
+  auto back = decode<monorail_FusedPose>(cdr);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_STREQ(back.value()->crane_id, "crane-7");
+  EXPECT_EQ(back.value()->t_ns, sent.t_ns);
+  EXPECT_EQ(back.value()->chainage_m, sent.chainage_m);
+  EXPECT_EQ(encode(*back.value()), cdr);
+}
+
+TEST(CdrCodec, AnImuBatchWithItsSequenceRoundTrips) {
+  monorail_ImuBatch batch{};
+  std::strcpy(batch.crane_id, "crane-1");
+  monorail_ImuIncrement samples[3] = {};
+  for (int i = 0; i < 3; ++i) {
+    samples[i].t_ns = 10'000'000LL * (i + 1);
+    samples[i].dv_mps[2] = 0.098 * (i + 1);
+  }
+  batch.samples._buffer = samples;
+  batch.samples._length = 3;
+  batch.samples._maximum = 3;
+  const auto cdr = encode(batch);
+  auto back = decode<monorail_ImuBatch>(cdr);
+  ASSERT_TRUE(back) << back.error().message;
+  ASSERT_EQ(back.value()->samples._length, 3u);
+  EXPECT_EQ(back.value()->samples._buffer[2].dv_mps[2], samples[2].dv_mps[2]);
+}
+
+TEST(CdrCodec, TruncatedOrGarbageBytesAreErrorsNamingTheType) {
+  const auto cdr = encode(pose());
+  for (std::size_t n : {std::size_t{0}, std::size_t{3}, std::size_t{4}, std::size_t{12}, cdr.size() - 5}) {
+    auto cut = decode<monorail_FusedPose>(std::span(cdr.data(), n));
+    ASSERT_FALSE(cut) << n << " bytes";
+    EXPECT_NE(cut.error().message.find("monorail::FusedPose"), std::string::npos);
+  }
+  // A string length far past the end: the bound check refuses it.
+  std::vector<std::uint8_t> lying = cdr;
+  lying[4] = 0xFF;
+  lying[5] = 0xFF;
+  EXPECT_FALSE(decode<monorail_FusedPose>(lying));
+  std::uint32_t state = 7;  // a fixed LCG: reproducible garbage
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<std::uint8_t> garbage = {0x00, 0x01, 0x00, 0x00};
+    for (int i = 0; i < 64; ++i) {
+      state = state * 1664525u + 1013904223u;
+      garbage.push_back(static_cast<std::uint8_t>(state >> 24));
+    }
+    auto decoded = decode<monorail_ImuBatch>(garbage);  // must not crash, either way
+    static_cast<void>(decoded);
+  }
+}
+
+TEST(RecordedQos, TheTopicsQosRoundTripsThroughMetadata) {
+  for (const TopicInfo& topic : projectTopics()) {
+    Qos qos = endpointQos(topic.kind, "crane-3");
+    const auto metadata = qosToMetadata(qos.get());
+    EXPECT_EQ(metadata.at("partition"), "crane-3");
+    auto back = qosFromMetadata(metadata);
+    ASSERT_TRUE(back) << topic.name << ": " << back.error().message;
+    // Back, every policy is set: those the topic leaves unset come back as their default.
+    const auto again = qosToMetadata(back.value().get());
+    for (const auto& [key, value] : metadata) EXPECT_EQ(again.at(key), value) << topic.name << " " << key;
+    for (const char* key : {"deadline_ns", "lease_ns"}) {
+      if (!metadata.contains(key)) {
+        EXPECT_EQ(again.at(key), "infinite") << topic.name << " " << key;
+      }
+    }
+  }
+}
+
+TEST(RecordedQos, BadMetadataNamesKeyAndValue) {
+  auto bad = qosFromMetadata({{"reliability", "sometimes"}});
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("reliability 'sometimes'"), std::string::npos);
+  auto negative = qosFromMetadata({{"deadline_ns", "-5"}});
+  ASSERT_FALSE(negative);
+  EXPECT_NE(negative.error().message.find("deadline_ns"), std::string::npos);
+  EXPECT_FALSE(qosFromMetadata({{"history", "keep_last"}, {"history_depth", "0"}}));
+}
+
+TEST(ReplayKeys, TheLeadingStringsOfAStopTargetAreItsKey) {
+  monorail_StopTarget target{};
+  std::strcpy(target.crane_id, "crane-2");
+  std::strcpy(target.target_id, "stop-9");
+  const auto key = leadingStrings(encode(target), 2);
+  ASSERT_TRUE(key);
+  EXPECT_EQ((*key)[0], "crane-2");
+  EXPECT_EQ((*key)[1], "stop-9");
+  EXPECT_EQ(keyStringsOf("monorail::StopTarget"), 2);
+  EXPECT_EQ(keyStringsOf("monorail::ImuBatch"), 1);
+  EXPECT_EQ(keyStringsOf("other::Type"), 0);
+  const std::vector<std::uint8_t> cut = {0x00, 0x01, 0x00, 0x00, 0x20, 0x00, 0x00, 0x00, 'c'};
+  EXPECT_FALSE(leadingStrings(cut, 1));
+}
+
+}  // namespace
+}  // namespace monorail::dds
