@@ -99,8 +99,7 @@ endif()
 # The golden capture (tests/golden/README.md): the nodes, run offline on its inputs, give its
 # outputs byte for byte. Any change of the numerics fails it until it is taken in on purpose.
 add_test(NAME golden_reprocess
-         COMMAND monorail reprocess ${CMAKE_CURRENT_SOURCE_DIR}/golden/demo.mcap
-                 --config ${CMAKE_CURRENT_SOURCE_DIR}/golden/crane.toml --check)
+         COMMAND monorail reprocess ${CMAKE_CURRENT_SOURCE_DIR}/golden/demo.mcap --check)
 
 # Garbage on every input, and a late-joining advisor (tests/dds/garbage-test): not paced, so
 # it runs under the sanitizers too, each build on a domain of its own.

@@ -114,8 +114,9 @@ TrackProjection TrackMap::project(const Geodetic& position) const {
   const Eigen::Matrix3d rail =
       railFrameOf((points_enu_[best_k + 1] - points_enu_[best_k]).normalized());
   TrackProjection best;
-  best.chainage_m = vertices_[best_k].chainage_m +
-                    best_fraction * (vertices_[best_k + 1].chainage_m - vertices_[best_k].chainage_m);
+  best.chainage_m =
+      vertices_[best_k].chainage_m +
+      best_fraction * (vertices_[best_k + 1].chainage_m - vertices_[best_k].chainage_m);
   best.cross_track_m = best_offset.dot(rail.col(1));
   best.vertical_m = best_offset.dot(rail.col(2));
   return best;

@@ -10,7 +10,8 @@ core::Result<SinsSettings> readSinsSettings(const Config& config, const std::str
   settings.node.navigator = navigation.value().navigator;
   Section s = config.section("sins");
   settings.correction_timeout_s = s.number("correction_timeout_s", 5.0, 0.001, 60.0);
-  settings.node.max_bridged_samples = static_cast<int>(s.integer("max_bridged_samples", 20, 0, 1000));
+  settings.node.max_bridged_samples =
+      static_cast<int>(s.integer("max_bridged_samples", 20, 0, 1000));
   if (auto done = s.finish(); !done) return done.error();
   return settings;
 }

@@ -11,11 +11,11 @@
 #include <set>
 #include <string>
 
+#include "../nodes/report.hpp"
 #include "monorail/adapters/dds/endpoints.hpp"
 #include "monorail/adapters/dds/waitset.hpp"
 #include "monorail/core/result.hpp"
 #include "monorail/core/track_navigator_config.hpp"
-#include "../nodes/report.hpp"
 
 namespace monorail::service {
 

@@ -91,7 +91,7 @@ inline constexpr int kExitDifferent = 1;
 
 struct ReprocessOptions {
   std::string capture_path;
-  std::string config_path;  ///< the crane's configuration, as its services ran with it
+  std::string config_path;  ///< the crane's configuration; empty: the capture's attachment
   std::string crane_id;     ///< empty: the configuration's
   std::string out_path;     ///< empty: compare only
   bool check = false;       ///< exit kExitDifferent unless identical

@@ -117,8 +117,8 @@ void addReprocess(CLI::App& app, monorail::tool::ReprocessOptions& options) {
   CLI::App* reprocess = app.add_subcommand(
       "reprocess", "The SINS, fusion and advisor run again on a capture's inputs, compared");
   reprocess->add_option("capture", options.capture_path, "capture (MCAP)")->required();
-  reprocess->add_option("--config", options.config_path, "the crane's configuration (TOML)")
-      ->required();
+  reprocess->add_option("--config", options.config_path,
+                        "the crane's configuration (TOML); default: the one the capture carries");
   reprocess->add_option("--crane", options.crane_id, "crane id, instead of the configuration's");
   reprocess->add_option("--out", options.out_path, "inputs and reprocessed outputs (MCAP)");
   reprocess->add_flag("--check", options.check, "exit 1 unless identical to the recorded outputs");

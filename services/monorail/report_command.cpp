@@ -2,6 +2,7 @@
 // a crane parked where it did. Per crane: PNG plots drawn by gnuplot from tab-separated series
 // (kept beside them, for other tools), and a Markdown summary of the stops, errors, gaps and
 // rejected samples of every crane.
+#include <Eigen/Geometry>  // the cross products of the compensation
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,8 +14,6 @@
 #include "commands.hpp"
 #include "monorail/adapters/dds/capture_channels.hpp"
 #include "monorail/adapters/dds/cdr.hpp"
-#include <Eigen/Geometry>  // the cross products of the compensation
-
 #include "monorail/core/coning_sculling.hpp"
 
 namespace monorail::tool {
@@ -126,11 +125,13 @@ std::map<std::string, CraneSeries> collect(const mcap::Contents& capture, const 
 
 /// The truth's chainage at `t_ns`, linearly between its samples; NaN without truth there.
 double truthAt(const CraneSeries& s, std::int64_t t_ns) {
-  const auto later = std::lower_bound(s.truth.begin(), s.truth.end(), t_ns,
-                                      [](const monorail_CraneTruth& x, std::int64_t t) { return x.t_ns < t; });
+  const auto later =
+      std::lower_bound(s.truth.begin(), s.truth.end(), t_ns,
+                       [](const monorail_CraneTruth& x, std::int64_t t) { return x.t_ns < t; });
   if (later == s.truth.end() || later == s.truth.begin()) return std::nan("");
   const auto before = later - 1;
-  const double f = static_cast<double>(t_ns - before->t_ns) / static_cast<double>(later->t_ns - before->t_ns);
+  const double f =
+      static_cast<double>(t_ns - before->t_ns) / static_cast<double>(later->t_ns - before->t_ns);
   return before->chainage_m + f * (later->chainage_m - before->chainage_m);
 }
 
@@ -146,26 +147,30 @@ void writeSeries(const std::filesystem::path& dir, const CraneSeries& s) {
   }
   std::ofstream truth(dir / "truth.tsv");
   truth << "# t_s\tchainage_m\tspeed_mps\n";
-  for (const auto& t : s.truth) truth << seconds(t.t_ns) << '\t' << t.chainage_m << '\t' << t.speed_mps << '\n';
+  for (const auto& t : s.truth)
+    truth << seconds(t.t_ns) << '\t' << t.chainage_m << '\t' << t.speed_mps << '\n';
   std::ofstream fixes(dir / "fixes.tsv");
   fixes << "# t_s\tinnovation_m\tsigma_innovation_m\tkind\tnis\n";
   for (const auto& f : s.fixes) {
     if (f.kind != monorail_FIX_ACCEPTED && f.kind != monorail_FIX_REJECTED) continue;
-    fixes << seconds(f.t_ns) << '\t' << f.innovation_m << '\t' << std::sqrt(f.innovation_variance_m2) << '\t'
-          << static_cast<int>(f.kind) << '\t' << f.normalised_innovation_squared << '\n';
+    fixes << seconds(f.t_ns) << '\t' << f.innovation_m << '\t'
+          << std::sqrt(f.innovation_variance_m2) << '\t' << static_cast<int>(f.kind) << '\t'
+          << f.normalised_innovation_squared << '\n';
   }
   std::ofstream compensation(dir / "compensation.tsv");
   compensation << "# t_s\tconing_rad\tsculling_mps\n";
   for (const auto& c : s.compensation) {
-    compensation << (c[0] - static_cast<double>(s.t0_ns)) * kNs << '\t' << c[1] << '\t' << c[2] << '\n';
+    compensation << (c[0] - static_cast<double>(s.t0_ns)) * kNs << '\t' << c[1] << '\t' << c[2]
+                 << '\n';
   }
   std::ofstream advisory(dir / "advisory.tsv");
   advisory << "# t_s\tdistance_to_go_m\tphase\tadvised_mps\tconfidence\tin_tolerance\n";
   for (const auto& a : s.advisories) {
     // Advice without a target, or for want of poses, says nothing of the distance to go.
     if (a.target_id[0] == '\0' || a.phase == monorail_STOP_NO_POSE) continue;
-    advisory << seconds(a.t_ns) << '\t' << a.distance_to_go_m << '\t' << static_cast<int>(a.phase) << '\t'
-             << a.advised_speed_mps << '\t' << a.confidence << '\t' << (a.in_tolerance ? 1 : 0) << '\n';
+    advisory << seconds(a.t_ns) << '\t' << a.distance_to_go_m << '\t' << static_cast<int>(a.phase)
+             << '\t' << a.advised_speed_mps << '\t' << a.confidence << '\t'
+             << (a.in_tolerance ? 1 : 0) << '\n';
   }
 }
 
@@ -239,8 +244,8 @@ core::Result<core::Success> plot(const std::filesystem::path& dir, const CraneSe
 }
 
 const char* phaseName(int phase) {
-  static const char* names[] = {"idle", "cruise", "approach", "brake", "creep", "stop",
-                                "held", "overshoot", "uncertain", "no pose"};
+  static const char* names[] = {"idle", "cruise", "approach",  "brake",     "creep",
+                                "stop", "held",   "overshoot", "uncertain", "no pose"};
   return phase >= 0 && phase < 10 ? names[phase] : "?";
 }
 
@@ -250,7 +255,8 @@ void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s)
   md << "![chainage](" << crane << "/chainage.png)\n![stop](" << crane << "/stop.png)\n\n";
   md << "Messages:";
   for (const auto& [topic, n] : s.messages) md << " " << topic << " " << n << ";";
-  md << "\n\n### Stops\n\n| target | chainage, m | held at, s | phase at the end | distance to go, m | "
+  md << "\n\n### Stops\n\n| target | chainage, m | held at, s | phase at the end | distance to go, "
+        "m | "
         "truth less target, m |\n|---|---:|---:|---|---:|---:|\n";
   for (const auto& target : s.targets) {
     std::optional<std::int64_t> held_ns;
@@ -280,8 +286,10 @@ void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s)
     md << "No truth in the capture (CraneTruth comes from monorail-sim only).\n";
   } else {
     char line[200];
-    std::snprintf(line, sizeof line, "Chainage error over %zu poses: median %.3f m, p95 %.3f m, max %.3f m.\n",
-                  errors.size(), errors[errors.size() / 2], errors[errors.size() * 95 / 100], errors.back());
+    std::snprintf(line, sizeof line,
+                  "Chainage error over %zu poses: median %.3f m, p95 %.3f m, max %.3f m.\n",
+                  errors.size(), errors[errors.size() / 2], errors[errors.size() * 95 / 100],
+                  errors.back());
     md << line;
   }
   std::map<int, int> fix_kinds;
@@ -301,8 +309,8 @@ void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s)
   for (std::size_t i = 0; i < steps.size(); ++i) {
     if (period > 0 && steps[i] * 2 > period * 3) {
       if (++imu_gaps <= 10) {
-        md << "- IMU: " << static_cast<double>(steps[i]) * kNs << " s without samples at t = "
-           << seconds(times[i]) << " s\n";
+        md << "- IMU: " << static_cast<double>(steps[i]) * kNs
+           << " s without samples at t = " << seconds(times[i]) << " s\n";
       }
     }
   }
@@ -325,8 +333,9 @@ void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s)
        << st.samples_rejected << " | " << st.samples_lost << " | " << st.deadlines_missed << " | "
        << st.last_error << " |\n";
   }
-  md << "\nPlots: [speed](" << crane << "/speed.png), [fixes](" << crane << "/fixes.png), [coning and sculling]("
-     << crane << "/compensation.png), [advisory phases](" << crane << "/advisory.png).\n\n";
+  md << "\nPlots: [speed](" << crane << "/speed.png), [fixes](" << crane
+     << "/fixes.png), [coning and sculling](" << crane << "/compensation.png), [advisory phases]("
+     << crane << "/advisory.png).\n\n";
 }
 
 }  // namespace
@@ -340,7 +349,8 @@ int runReport(const ReportOptions& options) {
   std::uint64_t undecodable = 0;
   const auto cranes = collect(capture.value(), options.crane_id, undecodable);
   if (cranes.empty()) {
-    std::fprintf(stderr, "monorail report: %s: no crane's samples%s\n", options.capture_path.c_str(),
+    std::fprintf(stderr, "monorail report: %s: no crane's samples%s\n",
+                 options.capture_path.c_str(),
                  options.crane_id.empty() ? "" : (" of '" + options.crane_id + "'").c_str());
     return kExitBadInput;
   }
@@ -356,9 +366,15 @@ int runReport(const ReportOptions& options) {
   const auto& summary = capture.value().summary;
   md << capture.value().messages.size() << " messages in " << summary.chunks << " chunks; "
      << summary.chunks_skipped << " damaged chunks left out; " << undecodable
-     << " messages not decodable; " << (summary.complete ? "the file is complete" : "the file is NOT complete")
-     << ".\n\n";
+     << " messages not decodable; "
+     << (summary.complete ? "the file is complete" : "the file is NOT complete") << ".\n\n";
   for (const auto& p : summary.problems) md << "- offset " << p.offset << ": " << p.what << "\n";
+  if (!capture.value().attachments.empty()) {
+    md << "Files it carries:";
+    for (const auto& a : capture.value().attachments)
+      md << " `" << a.name << "` (" << a.data.size() << " bytes);";
+    md << "\n\n";
+  }
   int status = kExitOk;
   for (const auto& [crane, series] : cranes) {
     const std::filesystem::path dir = out / crane;

@@ -15,7 +15,11 @@
 // target (the advisor's own order of the two, which a loaded machine can make differ from the
 // recorder's). Advisories of standing still for want of poses (STOP_NO_POSE) come from the
 // advisor's wall clock, not from the inputs: they are left out of the comparison.
+#include <stdlib.h>  // mkdtemp
+
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 
@@ -32,6 +36,25 @@ namespace {
 const char* const kInputs[] = {"ImuBatch", "RfidRead", "StopTarget"};
 const char* const kOutputs[] = {"NavState", "NavCorrection", "FusedPose", "RailFix",
                                 "StopAdvisory"};
+
+/// A folder of its own under the temporary directory, removed with everything in it.
+class TemporaryFolder {
+ public:
+  TemporaryFolder() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "monorail-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) != nullptr) path_ = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 bool isOneOf(const std::string& name, std::span<const char* const> names) {
   return std::any_of(names.begin(), names.end(), [&](const char* n) { return name == n; });
@@ -51,12 +74,12 @@ struct Settings {
   core::TrackMap map;
 };
 
-core::Result<Settings> loadSettings(const ReprocessOptions& options) {
-  auto config = service::Config::load(options.config_path);
+core::Result<Settings> loadSettings(const std::string& config_path, const std::string& crane_id) {
+  auto config = service::Config::load(config_path);
   if (!config) return config.error();
   auto service = service::readServiceSettings(config.value());
   if (!service) return service.error();
-  const std::string crane = options.crane_id.empty() ? service.value().crane_id : options.crane_id;
+  const std::string crane = crane_id.empty() ? service.value().crane_id : crane_id;
   auto sins = service::readSinsSettings(config.value(), crane);
   if (!sins) return sins.error();
   auto fusion = service::readFusionSettings(config.value(), crane);
@@ -70,11 +93,45 @@ core::Result<Settings> loadSettings(const ReprocessOptions& options) {
   return Settings{crane, sins.value(), fusion.value(), advisor.value(), std::move(map).value()};
 }
 
+/// The configuration a capture carries (monorail-record --attach CRANE/crane.toml=...): the
+/// attachments of that crane, written into `folder`; the configuration's path there.
+core::Result<std::string> attachedConfig(const mcap::Contents& capture, const std::string& crane_id,
+                                         const std::filesystem::path& folder) {
+  std::string crane = crane_id;
+  if (crane.empty()) {
+    for (const mcap::Attachment& a : capture.attachments) {
+      if (!a.name.ends_with("/crane.toml")) continue;
+      if (!crane.empty() && a.name != crane + "/crane.toml") {
+        return core::Error{
+            "the capture carries the configurations of several cranes: give --crane"};
+      }
+      crane = a.name.substr(0, a.name.size() - std::string("/crane.toml").size());
+    }
+  }
+  if (crane.empty()) {
+    return core::Error{
+        "no --config, and the capture carries no CRANE/crane.toml (monorail-record "
+        "--attach)"};
+  }
+  bool found = false;
+  for (const mcap::Attachment& a : capture.attachments) {
+    if (!a.name.starts_with(crane + "/")) continue;
+    const std::string file = a.name.substr(crane.size() + 1);
+    if (file.empty() || file.find('/') != std::string::npos || file == "..") {
+      return core::Error{"attachment '" + a.name + "': not a plain file name"};
+    }
+    std::ofstream(folder / file, std::ios::binary) << a.data;
+    found = found || file == "crane.toml";
+  }
+  if (!found) return core::Error{"the capture carries no " + crane + "/crane.toml"};
+  return (folder / "crane.toml").string();
+}
+
 /// The crane's channels of a capture, by role.
 struct Channels {
-  std::map<std::uint16_t, std::string> inputs;   ///< id: DDS topic
+  std::map<std::uint16_t, std::string> inputs;  ///< id: DDS topic
   std::map<std::uint16_t, dds::SampleKind> kinds;
-  std::map<std::uint16_t, std::string> outputs;  ///< data only
+  std::map<std::uint16_t, std::string> outputs;                ///< data only
   std::map<std::string, const mcap::Channel*> output_channel;  ///< topic: its channel
 };
 
@@ -145,9 +202,10 @@ void timeTargets(std::vector<TimedTarget>& targets,
 class Chain {
  public:
   explicit Chain(const Settings& settings)
-      : sins_(settings.sins.node, settings.map, sins_report_,
-              [this](const monorail_NavState& s) { onState(s); },
-              [this](std::uint64_t sequence) { answer(sequence); }),
+      : sins_(
+            settings.sins.node, settings.map, sins_report_,
+            [this](const monorail_NavState& s) { onState(s); },
+            [this](std::uint64_t sequence) { answer(sequence); }),
         fusion_(settings.fusion, settings.map, fusion_report_,
                 {[this](const monorail_NavCorrection& c) {
                    record("NavCorrection", dds::encode(c));
@@ -155,8 +213,9 @@ class Chain {
                  },
                  [this](const monorail_FusedPose& p) { onPose(p); },
                  [this](const monorail_RailFix& f) { record("RailFix", dds::encode(f)); }}),
-        advisor_(settings.advisor.node, settings.map, advisor_report_,
-                 [this](const monorail_StopAdvisory& a) { record("StopAdvisory", dds::encode(a)); }) {}
+        advisor_(
+            settings.advisor.node, settings.map, advisor_report_,
+            [this](const monorail_StopAdvisory& a) { record("StopAdvisory", dds::encode(a)); }) {}
 
   void setReads(std::vector<dds::Decoded<monorail_RfidRead>> reads) { reads_ = std::move(reads); }
   void setTargets(std::vector<TimedTarget> targets) { targets_ = std::move(targets); }
@@ -204,8 +263,9 @@ class Chain {
     }
     // A dispose or unregister: the key only, as the advisor's reader would hand it over.
     const auto key = dds::leadingStrings(target.message->data, 2);
-    if (!key) return advisor_report_.rejected("StopTarget " + std::string(dds::toString(target.kind)) +
-                                              ": not a key of crane and target id");
+    if (!key)
+      return advisor_report_.rejected("StopTarget " + std::string(dds::toString(target.kind)) +
+                                      ": not a key of crane and target id");
     monorail_StopTarget ended{};
     std::snprintf(ended.crane_id, sizeof ended.crane_id, "%s", (*key)[0].c_str());
     std::snprintf(ended.target_id, sizeof ended.target_id, "%s", (*key)[1].c_str());
@@ -275,7 +335,7 @@ bool compare(const std::map<std::string, std::vector<const mcap::Message*>>& rec
 }
 
 /// The capture's inputs of the crane and the reprocessed outputs, with the recorded channels'
-/// metadata where there were any.
+/// metadata where there were any, and the crane's attachments.
 core::Result<core::Success> writeOutput(const std::string& path, const mcap::Contents& capture,
                                         const Channels& channels, const std::string& crane,
                                         const std::map<std::string, std::vector<Output>>& outputs) {
@@ -285,12 +345,17 @@ core::Result<core::Success> writeOutput(const std::string& path, const mcap::Con
   if (!opened) return opened.error();
   mcap::Writer& writer = *opened.value();
   std::map<std::string, std::uint16_t> schemas;
-  const auto schemaOf = [&](const std::string& type, const std::string& idl) -> core::Result<std::uint16_t> {
+  const auto schemaOf = [&](const std::string& type,
+                            const std::string& idl) -> core::Result<std::uint16_t> {
     if (const auto it = schemas.find(type); it != schemas.end()) return it->second;
     auto id = writer.addSchema(type, "omgidl", idl);
     if (id) schemas[type] = id.value();
     return id;
   };
+  for (const mcap::Attachment& a : capture.attachments) {
+    if (!a.name.starts_with(crane + "/")) continue;
+    if (auto attached = writer.addAttachment(a); !attached) return attached;
+  }
   std::map<std::uint16_t, std::uint16_t> input_channels;  // recorded id: written id
   for (const auto& [id, topic] : channels.inputs) {
     const mcap::Channel& channel = capture.channels.at(id);
@@ -304,7 +369,8 @@ core::Result<core::Success> writeOutput(const std::string& path, const mcap::Con
   for (const mcap::Message& m : capture.messages) {
     const auto it = input_channels.find(m.channel_id);
     if (it == input_channels.end()) continue;
-    if (auto w = writer.write(it->second, m.log_time_ns, m.publish_time_ns, m.data); !w) return w.error();
+    if (auto w = writer.write(it->second, m.log_time_ns, m.publish_time_ns, m.data); !w)
+      return w.error();
   }
   for (const auto& [topic, messages] : outputs) {
     std::map<std::string, std::string> metadata;
@@ -323,7 +389,8 @@ core::Result<core::Success> writeOutput(const std::string& path, const mcap::Con
     auto channel = writer.addChannel(schema_id.value(), topic, "cdr", metadata);
     if (!channel) return channel.error();
     for (const Output& o : messages) {
-      if (auto w = writer.write(channel.value(), o.log_time_ns, o.log_time_ns, o.cdr); !w) return w.error();
+      if (auto w = writer.write(channel.value(), o.log_time_ns, o.log_time_ns, o.cdr); !w)
+        return w.error();
     }
   }
   return writer.finish();
@@ -332,12 +399,6 @@ core::Result<core::Success> writeOutput(const std::string& path, const mcap::Con
 }  // namespace
 
 int runReprocess(const ReprocessOptions& options) {
-  auto settings = loadSettings(options);
-  if (!settings) {
-    std::fprintf(stderr, "monorail reprocess: %s: %s\n", options.config_path.c_str(),
-                 settings.error().message.c_str());
-    return kExitBadInput;
-  }
   auto capture = mcap::readAll(options.capture_path);
   if (!capture) {
     std::fprintf(stderr, "monorail reprocess: %s\n", capture.error().message.c_str());
@@ -347,6 +408,24 @@ int runReprocess(const ReprocessOptions& options) {
   if (!summary.problems.empty()) {
     std::fprintf(stderr, "monorail reprocess: %s",
                  mcap::describe(options.capture_path, summary.problems).c_str());
+  }
+  // The crane's configuration and survey: given, or carried by the capture.
+  std::string config_path = options.config_path;
+  TemporaryFolder attached;
+  if (config_path.empty()) {
+    auto extracted = attachedConfig(capture.value(), options.crane_id, attached.path());
+    if (!extracted) {
+      std::fprintf(stderr, "monorail reprocess: %s: %s\n", options.capture_path.c_str(),
+                   extracted.error().message.c_str());
+      return kExitBadInput;
+    }
+    config_path = extracted.value();
+  }
+  auto settings = loadSettings(config_path, options.crane_id);
+  if (!settings) {
+    std::fprintf(stderr, "monorail reprocess: %s: %s\n", config_path.c_str(),
+                 settings.error().message.c_str());
+    return kExitBadInput;
   }
   const std::string& crane = settings.value().crane_id;
   const Channels channels = classify(capture.value(), crane);
@@ -370,7 +449,8 @@ int runReprocess(const ReprocessOptions& options) {
       if (out->second == "FusedPose") {
         if (auto pose = dds::decode<monorail_FusedPose>(m.data)) last_pose_ns = pose.value()->t_ns;
       } else if (out->second == "NavState" && !first_run_id) {
-        if (auto state = dds::decode<monorail_NavState>(m.data)) first_run_id = state.value()->run_id;
+        if (auto state = dds::decode<monorail_NavState>(m.data))
+          first_run_id = state.value()->run_id;
       }
       continue;
     }
@@ -378,8 +458,10 @@ int runReprocess(const ReprocessOptions& options) {
     if (in == channels.inputs.end()) continue;
     if (in->second == "RfidRead" && channels.kinds.at(m.channel_id) == dds::SampleKind::kData) {
       auto read = dds::decode<monorail_RfidRead>(m.data);
-      if (read) reads.push_back(std::move(read).value());
-      else bad(in->second, m, read.error());
+      if (read)
+        reads.push_back(std::move(read).value());
+      else
+        bad(in->second, m, read.error());
     } else if (in->second == "StopTarget") {
       targets.push_back({&m, channels.kinds.at(m.channel_id), last_pose_ns, std::nullopt});
     }
@@ -410,13 +492,15 @@ int runReprocess(const ReprocessOptions& options) {
     chain.onBatch(*batch.value(), m.log_time_ns);
     ++batches;
   }
-  std::printf("crane %s: %zu IMU batches reprocessed (%zu before the SINS's first run left out), "
-              "%llu inputs undecodable, %llu rejected by the nodes\n",
-              crane.c_str(), batches, skipped, static_cast<unsigned long long>(bad_inputs),
-              static_cast<unsigned long long>(chain.rejected()));
+  std::printf(
+      "crane %s: %zu IMU batches reprocessed (%zu before the SINS's first run left out), "
+      "%llu inputs undecodable, %llu rejected by the nodes\n",
+      crane.c_str(), batches, skipped, static_cast<unsigned long long>(bad_inputs),
+      static_cast<unsigned long long>(chain.rejected()));
   const bool same = compare(recorded, chain.outputs());
   if (!options.out_path.empty()) {
-    if (auto written = writeOutput(options.out_path, capture.value(), channels, crane, chain.outputs());
+    if (auto written =
+            writeOutput(options.out_path, capture.value(), channels, crane, chain.outputs());
         !written) {
       std::fprintf(stderr, "monorail reprocess: %s\n", written.error().message.c_str());
       return kExitBadInput;
@@ -427,7 +511,8 @@ int runReprocess(const ReprocessOptions& options) {
                  options.capture_path.c_str(), crane.c_str());
     return options.check ? kExitDifferent : kExitOk;
   }
-  std::printf("%s\n", same ? "identical to the recorded outputs" : "DIFFERENT from the recorded outputs");
+  std::printf("%s\n",
+              same ? "identical to the recorded outputs" : "DIFFERENT from the recorded outputs");
   return options.check && !same ? kExitDifferent : kExitOk;
 }
 

@@ -56,8 +56,9 @@ void FusionNode::start(const monorail_NavState& state, const core::AlignmentResu
   // between: braking to a stand from cruise takes it some metres on.
   const bool again = fusion_.started();
   const double chainage = again ? fusion_.latest().chainage_m : config.init_chainage_m;
-  const double sigma = again ? std::max(fusion_.latest().sigma_chainage_m, settings_.restart_sigma_m)
-                             : config.init_chainage_sigma_m;
+  const double sigma = again
+                           ? std::max(fusion_.latest().sigma_chainage_m, settings_.restart_sigma_m)
+                           : config.init_chainage_sigma_m;
   run_id_ = state.run_id;
   sequence_ = state.sequence_number;
   spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_, chainage,

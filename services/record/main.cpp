@@ -7,6 +7,7 @@
 // Reports on ServiceStatus (monorail-record, fleet-wide): samples in and out, bytes, losses.
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <tuple>
 
@@ -20,6 +21,7 @@ namespace {
 struct RecordOptions {
   std::string out;
   std::vector<std::string> topics;
+  std::vector<std::string> attach;  ///< NAME=FILE: files kept in every part of the capture
   bool all = false;
   double split_mb = 0;         ///< 0: one file
   double split_seconds = 0;    ///< 0: one file
@@ -42,7 +44,8 @@ struct RecordedTopic {
 /// of a new (topic, partition, kind) come.
 class Capture {
  public:
-  explicit Capture(const RecordOptions& options) : options_(options) {}
+  Capture(const RecordOptions& options, std::vector<mcap::Attachment> attachments)
+      : options_(options), attachments_(std::move(attachments)) {}
 
   core::Result<core::Success> write(const RecordedTopic& topic,
                                     const std::map<std::string, std::string>& writer_qos,
@@ -53,7 +56,8 @@ class Capture {
     auto channel = channelOf(topic, writer_qos, sample.kind);
     if (!channel) return channel.error();
     if (writer_->chunkBytesOpen() == 0) chunk_opened_ = std::chrono::steady_clock::now();
-    const auto publish_time = static_cast<std::uint64_t>(std::max<std::int64_t>(0, sample.source_time_ns));
+    const auto publish_time =
+        static_cast<std::uint64_t>(std::max<std::int64_t>(0, sample.source_time_ns));
     return writer_->write(channel.value(), log_time_ns, publish_time, sample.cdr);
   }
 
@@ -85,9 +89,9 @@ class Capture {
   bool splitDue() const {
     const bool by_size = options_.split_mb > 0 &&
                          static_cast<double>(writer_->bytesWritten()) >= options_.split_mb * 1e6;
-    const bool by_time = options_.split_seconds > 0 &&
-                         std::chrono::steady_clock::now() - opened_ >=
-                             std::chrono::duration<double>(options_.split_seconds);
+    const bool by_time =
+        options_.split_seconds > 0 && std::chrono::steady_clock::now() - opened_ >=
+                                          std::chrono::duration<double>(options_.split_seconds);
     return by_size || by_time;
   }
 
@@ -109,6 +113,10 @@ class Capture {
     auto writer = mcap::Writer::open(nextPath(), options);
     if (!writer) return writer.error();
     writer_ = std::move(writer).value();
+    for (mcap::Attachment attachment : attachments_) {
+      attachment.log_time_ns = static_cast<std::uint64_t>(dds_time());
+      if (auto attached = writer_->addAttachment(attachment); !attached) return attached;
+    }
     opened_ = std::chrono::steady_clock::now();
     schemas_.clear();
     channels_.clear();
@@ -120,7 +128,8 @@ class Capture {
   core::Result<std::uint16_t> channelOf(const RecordedTopic& topic,
                                         const std::map<std::string, std::string>& writer_qos,
                                         dds::SampleKind kind) {
-    const std::string partition = writer_qos.contains("partition") ? writer_qos.at("partition") : "";
+    const std::string partition =
+        writer_qos.contains("partition") ? writer_qos.at("partition") : "";
     const auto key = std::make_tuple(std::string(topic.info.name), partition, kind);
     if (const auto it = channels_.find(key); it != channels_.end()) return it->second;
     const std::string type = topic.info.descriptor->m_typename;
@@ -144,6 +153,7 @@ class Capture {
   }
 
   RecordOptions options_;
+  std::vector<mcap::Attachment> attachments_;
   std::unique_ptr<mcap::Writer> writer_;
   std::map<std::string, std::uint16_t> schemas_;
   std::map<std::tuple<std::string, std::string, dds::SampleKind>, std::uint16_t> channels_;
@@ -187,10 +197,38 @@ core::Result<std::vector<dds::TopicInfo>> selectTopics(const RecordOptions& opti
   return selected;
 }
 
+/// The files to attach, read now: a capture that cannot carry them is not started.
+core::Result<std::vector<mcap::Attachment>> readAttachments(const std::vector<std::string>& specs) {
+  std::vector<mcap::Attachment> attachments;
+  for (const std::string& spec : specs) {
+    const std::size_t equals = spec.find('=');
+    if (equals == std::string::npos || equals == 0 || equals + 1 == spec.size()) {
+      return core::Error{"--attach '" + spec + "': expected NAME=FILE"};
+    }
+    const std::string path = spec.substr(equals + 1);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return core::Error{"--attach: cannot read " + path};
+    mcap::Attachment a;
+    a.name = spec.substr(0, equals);
+    a.data.assign(std::istreambuf_iterator<char>(in), {});
+    a.media_type = path.ends_with(".toml")  ? "application/toml"
+                   : path.ends_with(".csv") ? "text/csv"
+                   : path.ends_with(".xml") ? "application/xml"
+                                            : "application/octet-stream";
+    attachments.push_back(std::move(a));
+  }
+  return attachments;
+}
+
 int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
   auto selected = selectTopics(options);
   if (!selected) {
     std::fprintf(stderr, "monorail-record: %s\n", selected.error().message.c_str());
+    return 2;
+  }
+  auto attachments = readAttachments(options.attach);
+  if (!attachments) {
+    std::fprintf(stderr, "monorail-record: %s\n", attachments.error().message.c_str());
     return 2;
   }
   dds::Participant participant(options.bus.domain, options.bus.dds_config);
@@ -200,9 +238,9 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
   for (const dds::TopicInfo& info : selected.value()) {
     RecordedTopic t{info, {}, {}, {}};
     const dds::Qos topic_qos = dds::topicQos(info.kind);
-    t.topic = dds::Entity(dds::check(
-        dds_create_topic(participant.handle(), info.descriptor, info.name, topic_qos.get(), nullptr),
-        std::string("creating topic ") + info.name));
+    t.topic = dds::Entity(dds::check(dds_create_topic(participant.handle(), info.descriptor,
+                                                      info.name, topic_qos.get(), nullptr),
+                                     std::string("creating topic ") + info.name));
     // Every crane's partition, and the default one; the topic's own QoS, but the whole history:
     // a recorder behind the writers must not drop the topics kept to the last 64 (FusedPose,
     // StopAdvisory) from its own queue unseen. A reliable writer's own history still bounds
@@ -218,7 +256,7 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
     topics.push_back(std::move(t));
   }
   signals.notify(waitset);
-  Capture capture(options);
+  Capture capture(options, std::move(attachments).value());
   const auto started = std::chrono::steady_clock::now();
   status.setState(monorail_SERVICE_RUNNING);
   while (!waitset.stopping()) {
@@ -271,6 +309,9 @@ int main(int argc, char** argv) {
                      ->delimiter(',');
   auto* all = app.add_flag("--all", options.all, "record every topic of the project");
   topics->excludes(all);
+  app.add_option("--attach", options.attach,
+                 "NAME=FILE: keep a file in the capture (a crane's configuration and survey, "
+                 "as CRANE/crane.toml, CRANE/track.csv, CRANE/tags.csv, for reprocessing)");
   app.add_option("--split-size", options.split_mb, "start a new file after this many MB")
       ->check(CLI::PositiveNumber);
   app.add_option("--split-seconds", options.split_seconds, "start a new file after this long, s")

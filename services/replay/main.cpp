@@ -44,8 +44,8 @@ class Replayer {
   core::Result<core::Success> setUp() {
     for (const auto& [id, channel] : recorded_.channels) {
       const std::string topic = dds::ddsTopicOf(channel);
-      if (!options_.topics.empty() &&
-          std::find(options_.topics.begin(), options_.topics.end(), topic) == options_.topics.end()) {
+      if (!options_.topics.empty() && std::find(options_.topics.begin(), options_.topics.end(),
+                                                topic) == options_.topics.end()) {
         continue;
       }
       const auto schema = recorded_.schemas.find(channel.schema_id);
@@ -95,8 +95,9 @@ class Replayer {
 
   /// One pass over the capture from the start offset; false when stopped by a signal.
   bool replayOnce(dds::WaitSet& waitset) {
-    const auto first = std::find_if(recorded_.messages.begin(), recorded_.messages.end(),
-                                    [&](const mcap::Message& m) { return routes_.contains(m.channel_id); });
+    const auto first =
+        std::find_if(recorded_.messages.begin(), recorded_.messages.end(),
+                     [&](const mcap::Message& m) { return routes_.contains(m.channel_id); });
     if (first == recorded_.messages.end()) return true;
     const std::uint64_t from =
         first->log_time_ns + static_cast<std::uint64_t>(options_.start_offset_s * 1e9);
@@ -114,8 +115,9 @@ class Replayer {
           waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
         }
       }
-      const std::string failed = route->second.topic->forward(
-          route->second.writer, m.data, route->second.kind, static_cast<std::int64_t>(m.publish_time_ns));
+      const std::string failed =
+          route->second.topic->forward(route->second.writer, m.data, route->second.kind,
+                                       static_cast<std::int64_t>(m.publish_time_ns));
       if (failed.empty()) {
         ++sent_;
       } else if (++failed_ <= 10) {
@@ -150,9 +152,10 @@ class Replayer {
       if (keys == 0) spdlog::warn("type {} is not the project's: replayed without a key", type);
       topics_[topic] = std::make_unique<dds::RawTopic>(participant_, topic, type, keys, nullptr);
     }
-    dds::Entity writer(dds::check(
-        dds_create_writer(participant_.handle(), topics_[topic]->handle(), qos.value().get(), nullptr),
-        "creating the replay writer of " + topic + " in partition '" + partition + "'"));
+    dds::Entity writer(
+        dds::check(dds_create_writer(participant_.handle(), topics_[topic]->handle(),
+                                     qos.value().get(), nullptr),
+                   "creating the replay writer of " + topic + " in partition '" + partition + "'"));
     const dds_entity_t handle = writer.handle();
     writers_.emplace(key, std::move(writer));
     return handle;
@@ -175,14 +178,16 @@ int replay(const ReplayOptions& options, dds::ShutdownSignals& signals) {
   }
   const auto& summary = recorded.value().summary;
   if (!summary.problems.empty()) {
-    std::fprintf(stderr, "monorail-replay: %s", mcap::describe(options.file, summary.problems).c_str());
+    std::fprintf(stderr, "monorail-replay: %s",
+                 mcap::describe(options.file, summary.problems).c_str());
     spdlog::warn("{}: replaying the {} messages of its {} intact chunks ({} damaged, left out)",
                  options.file, summary.messages, summary.chunks, summary.chunks_skipped);
   }
   dds::Participant participant(options.bus.domain, options.bus.dds_config);
   Replayer replayer(options, recorded.value(), participant);
   if (auto ready = replayer.setUp(); !ready) {
-    std::fprintf(stderr, "monorail-replay: %s: %s\n", options.file.c_str(), ready.error().message.c_str());
+    std::fprintf(stderr, "monorail-replay: %s: %s\n", options.file.c_str(),
+                 ready.error().message.c_str());
     return 2;
   }
   dds::WaitSet waitset(participant);
@@ -192,8 +197,10 @@ int replay(const ReplayOptions& options, dds::ShutdownSignals& signals) {
   while (replayer.replayOnce(waitset) && options.loop) {
   }
   replayer.drain();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  spdlog::info("replayed {} samples in {:.3f} s ({} failed)", replayer.sent(), seconds, replayer.failed());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  spdlog::info("replayed {} samples in {:.3f} s ({} failed)", replayer.sent(), seconds,
+               replayer.failed());
   return replayer.failed() == 0 ? 0 : 1;
 }
 
@@ -206,11 +213,13 @@ int main(int argc, char** argv) {
   ReplayOptions options;
   CLI::App app("monorail-replay: publishes a capture's samples again, as recorded");
   app.add_option("file", options.file, "capture file (.mcap)")->required();
-  auto* rate = app.add_option("--rate", options.rate, "times recorded speed")->check(CLI::PositiveNumber);
+  auto* rate =
+      app.add_option("--rate", options.rate, "times recorded speed")->check(CLI::PositiveNumber);
   auto* fast = app.add_flag("--as-fast-as-possible", options.as_fast_as_possible,
                             "no pacing: as fast as the readers take them");
   rate->excludes(fast);
-  app.add_option("--topics", options.topics, "DDS topics to replay, comma separated")->delimiter(',');
+  app.add_option("--topics", options.topics, "DDS topics to replay, comma separated")
+      ->delimiter(',');
   app.add_option("--start-offset", options.start_offset_s, "skip this much of the capture, s")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--loop", options.loop, "start again at the end, until a signal");

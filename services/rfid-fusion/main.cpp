@@ -5,8 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "../common/startup.hpp"
 #include "../common/node_settings.hpp"
+#include "../common/startup.hpp"
 
 namespace monorail {
 namespace {

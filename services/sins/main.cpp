@@ -4,8 +4,8 @@
 // distributed navigation computes what the offline one does.
 #include <chrono>
 
-#include "../common/startup.hpp"
 #include "../common/node_settings.hpp"
+#include "../common/startup.hpp"
 
 namespace monorail {
 namespace {
@@ -25,8 +25,10 @@ class Sins {
         corrections_(participant, correction_topic_, settings_.node.crane_id),
         correction_wait_(participant),
         status_(participant, "monorail-sins", settings.node.crane_id),
-        node_(settings.node, map, status_, [this](const monorail_NavState& state) { status_.send(states_, state); },
-              [this](std::uint64_t sequence) { answer(sequence); }) {
+        node_(
+            settings.node, map, status_,
+            [this](const monorail_NavState& state) { status_.send(states_, state); },
+            [this](std::uint64_t sequence) { answer(sequence); }) {
     correction_wait_.attach(corrections_.handle());
   }
 

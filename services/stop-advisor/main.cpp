@@ -6,8 +6,8 @@
 #include <chrono>
 #include <cstdio>
 
-#include "../common/startup.hpp"
 #include "../common/node_settings.hpp"
+#include "../common/startup.hpp"
 
 namespace monorail {
 namespace {
@@ -50,7 +50,8 @@ class Advisor {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_pose_ > pose_timeout_ && now - last_safe_ >= std::chrono::milliseconds(100)) {
       last_safe_ = now;
-      if (!waiting_) spdlog::warn("no FusedPose for {} s: advising to stand", pose_timeout_.count());
+      if (!waiting_)
+        spdlog::warn("no FusedPose for {} s: advising to stand", pose_timeout_.count());
       waiting_ = true;
       node_.onPoseTimeout();
     }

@@ -57,7 +57,8 @@ TEST(CdrCodec, AnImuBatchWithItsSequenceRoundTrips) {
 
 TEST(CdrCodec, TruncatedOrGarbageBytesAreErrorsNamingTheType) {
   const auto cdr = encode(pose());
-  for (std::size_t n : {std::size_t{0}, std::size_t{3}, std::size_t{4}, std::size_t{12}, cdr.size() - 5}) {
+  for (std::size_t n :
+       {std::size_t{0}, std::size_t{3}, std::size_t{4}, std::size_t{12}, cdr.size() - 5}) {
     auto cut = decode<monorail_FusedPose>(std::span(cdr.data(), n));
     ASSERT_FALSE(cut) << n << " bytes";
     EXPECT_NE(cut.error().message.find("monorail::FusedPose"), std::string::npos);
@@ -88,7 +89,8 @@ TEST(RecordedQos, TheTopicsQosRoundTripsThroughMetadata) {
     ASSERT_TRUE(back) << topic.name << ": " << back.error().message;
     // Back, every policy is set: those the topic leaves unset come back as their default.
     const auto again = qosToMetadata(back.value().get());
-    for (const auto& [key, value] : metadata) EXPECT_EQ(again.at(key), value) << topic.name << " " << key;
+    for (const auto& [key, value] : metadata)
+      EXPECT_EQ(again.at(key), value) << topic.name << " " << key;
     for (const char* key : {"deadline_ns", "lease_ns"}) {
       if (!metadata.contains(key)) {
         EXPECT_EQ(again.at(key), "infinite") << topic.name << " " << key;

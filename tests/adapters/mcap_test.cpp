@@ -32,7 +32,8 @@ void writeFile(const std::string& path, Compression compression, int count = 400
   auto writer = Writer::open(path, options);
   ASSERT_TRUE(writer) << writer.error().message;
   auto& w = *writer.value();
-  const auto schema = w.addSchema("monorail::Test", "omgidl", "module monorail { struct Test { long x; }; };");
+  const auto schema =
+      w.addSchema("monorail::Test", "omgidl", "module monorail { struct Test { long x; }; };");
   ASSERT_TRUE(schema);
   const auto a = w.addChannel(schema.value(), "A", "cdr", {{"qos", "reliable"}});
   const auto b = w.addChannel(schema.value(), "B", "cdr", {});
@@ -40,11 +41,15 @@ void writeFile(const std::string& path, Compression compression, int count = 400
   for (int i = 0; i < count; ++i) {
     const auto data = payload(i);
     ASSERT_TRUE(w.write(i % 3 == 0 ? b.value() : a.value(), 1000 + i, 500 + i, data));
+    if (i == count / 2) {
+      ASSERT_TRUE(w.addAttachment({"crane-1/crane.toml", "application/toml", 77, "[service]\n"}));
+    }
   }
   ASSERT_TRUE(w.finish());
 }
 
 struct Collected {
+  std::vector<Attachment> attachments;
   std::vector<Channel> channels;
   std::vector<Message> messages;
   ReadSummary summary;
@@ -53,6 +58,7 @@ struct Collected {
 Collected readAll(const std::string& path) {
   Collected c;
   Visitor visitor;
+  visitor.on_attachment = [&](const Attachment& a) { c.attachments.push_back(a); };
   visitor.on_channel = [&](const Channel& ch) { c.channels.push_back(ch); };
   visitor.on_message = [&](const Message& m) { c.messages.push_back(m); };
   auto summary = read(path, visitor);
@@ -67,7 +73,8 @@ std::vector<char> fileBytes(const std::string& path) {
 }
 
 void writeBytes(const std::string& path, const std::vector<char>& bytes) {
-  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
 class McapRoundTrip : public ::testing::TestWithParam<Compression> {};
@@ -81,6 +88,10 @@ TEST_P(McapRoundTrip, ReadsBackEveryMessageInOrderWithItsTimesAndChannel) {
   EXPECT_EQ(c.channels[0].metadata.at("qos"), "reliable");
   ASSERT_EQ(c.messages.size(), 400u);
   EXPECT_GT(c.summary.chunks, 5u);
+  ASSERT_EQ(c.attachments.size(), 1u);
+  EXPECT_EQ(c.attachments[0].name, "crane-1/crane.toml");
+  EXPECT_EQ(c.attachments[0].data, "[service]\n");
+  EXPECT_EQ(c.attachments[0].log_time_ns, 77u);
   std::uint32_t sequence_a = 0, sequence_b = 0;
   for (int i = 0; i < 400; ++i) {
     const Message& m = c.messages[i];

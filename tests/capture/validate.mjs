@@ -3,7 +3,9 @@
 // decodes every data message with the IDL schema the file carries (@foxglove/omgidl-*).
 // Prints one JSON object: message counts per topic and what was checked; exits 1 on a problem.
 //   node validate.mjs FILE.mcap [--expect TOPIC.FIELD=VALUE ...] [--min TOPIC=COUNT ...]
-// --expect: some message of TOPIC has FIELD equal to VALUE (numbers compared exactly).
+//                               [--attachments N]
+// --expect: some message of TOPIC has FIELD equal to VALUE (numbers compared exactly);
+// --attachments N: it carries N files, their CRCs sound.
 //   node validate.mjs FILE.mcap --cut-short
 // A file whose writer died (no summary): the stream reader's messages up to where it stops,
 // and the last log time (ns) among them.
@@ -19,11 +21,14 @@ const [path, ...rest] = process.argv.slice(2);
 if (rest[0] === "--cut-short") await cutShort(path);
 const expectations = [];
 const minimums = [];
+let expectedAttachments;
 for (let i = 0; i < rest.length; i += 2) {
   const [topicField, value] = rest[i + 1].split("=");
   if (rest[i] === "--expect") {
     const dot = topicField.indexOf(".");
     expectations.push({ topic: topicField.slice(0, dot), field: topicField.slice(dot + 1), value, met: false });
+  } else if (rest[i] === "--attachments") {
+    expectedAttachments = Number(rest[i + 1]);
   } else if (rest[i] === "--min") {
     minimums.push({ topic: topicField, count: Number(value) });
   } else {
@@ -85,6 +90,12 @@ for await (const message of indexed.readMessages({ validateCrcs: true })) {
     e.met = typeof actual === "number" || typeof actual === "bigint" ? Number(actual) === Number(e.value) : String(actual) === e.value;
   }
 }
+// 4. The files it carries, their CRCs checked.
+const attachments = [];
+for await (const a of indexed.readAttachments({ validateCrcs: true })) attachments.push(a.name);
+if (expectedAttachments !== undefined && attachments.length !== expectedAttachments) {
+  problems.push(`${attachments.length} attachments, expected ${expectedAttachments}`);
+}
 const streamTotal = [...streamCounts.values()].reduce((a, b) => a + b, 0);
 if (streamTotal !== indexedCount) problems.push(`stream reader read ${streamTotal} messages, indexed reader ${indexedCount}`);
 if (indexed.statistics && Number(indexed.statistics.messageCount) !== indexedCount) {
@@ -96,7 +107,7 @@ for (const m of minimums) {
 }
 console.log(JSON.stringify({
   file: path, messages: indexedCount, chunks: indexed.chunkIndexes.length, channels: indexed.channelsById.size,
-  schemas: indexed.schemasById.size, topics: topicCounts, expectations_met: expectations.length, problems,
+  schemas: indexed.schemasById.size, attachments, topics: topicCounts, expectations_met: expectations.length, problems,
 }, null, 1));
 process.exit(problems.length === 0 ? 0 : 1);
 

@@ -26,7 +26,8 @@ core::Result<core::Success> decodeCdr(std::span<const std::uint8_t> cdr,
   const bool little = (cdr[1] & 1) != 0;
   const std::uint32_t version = cdr[1] >= 6 ? kXcdr2 : kXcdr1;
   if (cdr[1] >= 2 && cdr[1] < 6) {
-    return core::Error{std::string(descriptor.m_typename) + ": parameter-list CDR is not read here"};
+    return core::Error{std::string(descriptor.m_typename) +
+                       ": parameter-list CDR is not read here"};
   }
   std::vector<char> body(cdr.begin() + 4, cdr.end());
   std::uint32_t size = static_cast<std::uint32_t>(body.size());

@@ -25,9 +25,12 @@ namespace monorail::dds {
 
 const char* toString(SampleKind kind) {
   switch (kind) {
-    case SampleKind::kData: return "data";
-    case SampleKind::kDispose: return "dispose";
-    case SampleKind::kUnregister: return "unregister";
+    case SampleKind::kData:
+      return "data";
+    case SampleKind::kDispose:
+      return "dispose";
+    case SampleKind::kUnregister:
+      return "unregister";
   }
   return "?";
 }
@@ -122,7 +125,9 @@ RawSerdata* newSerdata(const ddsi_sertype* type, ddsi_serdata_kind kind,
   return d;
 }
 
-const RawSerdata& raw(const ddsi_serdata* d) { return *static_cast<const RawSerdata*>(d); }
+const RawSerdata& raw(const ddsi_serdata* d) {
+  return *static_cast<const RawSerdata*>(d);
+}
 
 ddsi_serdata* fromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
                          const ddsrt_iovec_t* iov, size_t size) {
@@ -173,7 +178,8 @@ const ddsi_serdata_ops& rawSerdataOps() {
     };
     o.free = [](ddsi_serdata* d) { delete static_cast<RawSerdata*>(d); };
     o.print = [](const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t size) -> size_t {
-      return static_cast<size_t>(std::snprintf(buf, size, "(%u bytes of recorded CDR)", raw(d).size));
+      return static_cast<size_t>(
+          std::snprintf(buf, size, "(%u bytes of recorded CDR)", raw(d).size));
     };
     // The XTypes keyhash: the MD5 of the big-endian key, since the key's bound exceeds 16 bytes.
     o.get_keyhash = [](const ddsi_serdata* d, ddsi_keyhash* buf, bool) {
@@ -223,9 +229,8 @@ RawTopic::RawTopic(const Participant& participant, const std::string& topic_name
   ddsi_sertype_init_flags(type, type_name.c_str(), &rawSertypeOps(), &rawSerdataOps(),
                           key_strings == 0 ? DDSI_SERTYPE_FLAG_TOPICKIND_NO_KEY : 0u);
   ddsi_sertype* registered = type;
-  const dds_entity_t topic =
-      dds_create_topic_sertype(participant.handle(), topic_name.c_str(), &registered, qos,
-                               nullptr, nullptr);
+  const dds_entity_t topic = dds_create_topic_sertype(participant.handle(), topic_name.c_str(),
+                                                      &registered, qos, nullptr, nullptr);
   if (topic < 0) {
     ddsi_sertype_unref(type);
     check(topic, "creating the replay topic " + topic_name + " of type " + type_name);
@@ -239,8 +244,8 @@ std::string RawTopic::forward(dds_entity_t writer, std::span<const std::uint8_t>
   ddsrt_iovec_t iov;
   iov.iov_base = const_cast<std::uint8_t*>(cdr.data());
   iov.iov_len = static_cast<ddsrt_iov_len_t>(cdr.size());
-  ddsi_serdata* d = fromSerIov(sertype_, kind == SampleKind::kData ? SDK_DATA : SDK_KEY, 1, &iov,
-                               cdr.size());
+  ddsi_serdata* d =
+      fromSerIov(sertype_, kind == SampleKind::kData ? SDK_DATA : SDK_KEY, 1, &iov, cdr.size());
   if (d == nullptr) {
     return name_ + ": " + std::to_string(cdr.size()) +
            " recorded bytes do not start with a CDR header and the key strings";
@@ -254,7 +259,8 @@ std::string RawTopic::forward(dds_entity_t writer, std::span<const std::uint8_t>
   return code < 0 ? describe("replaying " + name_, code) : "";
 }
 
-std::optional<std::vector<std::string>> leadingStrings(std::span<const std::uint8_t> cdr, int count) {
+std::optional<std::vector<std::string>> leadingStrings(std::span<const std::uint8_t> cdr,
+                                                       int count) {
   const auto key = keyOf(cdr, count);
   if (!key) return std::nullopt;
   // keyOf's big-endian layout: each string's length, its bytes with the NUL, padding to 4.
@@ -262,7 +268,8 @@ std::optional<std::vector<std::string>> leadingStrings(std::span<const std::uint
   std::size_t at = 0;
   for (int i = 0; i < count; ++i) {
     at = (at + 3) & ~std::size_t{3};
-    const std::uint32_t length = (std::uint32_t{(*key)[at]} << 24) | (std::uint32_t{(*key)[at + 1]} << 16) |
+    const std::uint32_t length = (std::uint32_t{(*key)[at]} << 24) |
+                                 (std::uint32_t{(*key)[at + 1]} << 16) |
                                  (std::uint32_t{(*key)[at + 2]} << 8) | (*key)[at + 3];
     strings.emplace_back(reinterpret_cast<const char*>(key->data() + at + 4), length - 1);
     at += 4 + length;
@@ -273,7 +280,8 @@ std::optional<std::vector<std::string>> leadingStrings(std::span<const std::uint
 int keyStringsOf(const std::string& type_name) {
   for (const TopicInfo& topic : projectTopics()) {
     // The IDL puts every key first, and every key is a bounded string.
-    if (type_name == topic.descriptor->m_typename) return static_cast<int>(topic.descriptor->m_nkeys);
+    if (type_name == topic.descriptor->m_typename)
+      return static_cast<int>(topic.descriptor->m_nkeys);
   }
   return 0;
 }

@@ -92,15 +92,16 @@ core::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& meta
       DDS_RELIABILITY_RELIABLE);
   const auto blocking = durationOf(metadata, "max_blocking_ns");
   const auto history = choiceOf<dds_history_kind_t>(
-      metadata, "history", {{"keep_all", DDS_HISTORY_KEEP_ALL}, {"keep_last", DDS_HISTORY_KEEP_LAST}},
+      metadata, "history",
+      {{"keep_all", DDS_HISTORY_KEEP_ALL}, {"keep_last", DDS_HISTORY_KEEP_LAST}},
       DDS_HISTORY_KEEP_LAST);
-  const auto durability = choiceOf<dds_durability_kind_t>(
-      metadata, "durability",
-      {{"volatile", DDS_DURABILITY_VOLATILE},
-       {"transient_local", DDS_DURABILITY_TRANSIENT_LOCAL},
-       {"transient", DDS_DURABILITY_TRANSIENT},
-       {"persistent", DDS_DURABILITY_PERSISTENT}},
-      DDS_DURABILITY_VOLATILE);
+  const auto durability =
+      choiceOf<dds_durability_kind_t>(metadata, "durability",
+                                      {{"volatile", DDS_DURABILITY_VOLATILE},
+                                       {"transient_local", DDS_DURABILITY_TRANSIENT_LOCAL},
+                                       {"transient", DDS_DURABILITY_TRANSIENT},
+                                       {"persistent", DDS_DURABILITY_PERSISTENT}},
+                                      DDS_DURABILITY_VOLATILE);
   const auto deadline = durationOf(metadata, "deadline_ns");
   const auto liveliness = choiceOf<dds_liveliness_kind_t>(
       metadata, "liveliness",
@@ -132,7 +133,8 @@ core::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& meta
   if (const auto it = metadata.find("partition"); it != metadata.end() && !it->second.empty()) {
     std::vector<std::string> names;
     std::size_t from = 0;
-    for (std::size_t comma; (comma = it->second.find(',', from)) != std::string::npos; from = comma + 1) {
+    for (std::size_t comma; (comma = it->second.find(',', from)) != std::string::npos;
+         from = comma + 1) {
       names.push_back(it->second.substr(from, comma - from));
     }
     names.push_back(it->second.substr(from));

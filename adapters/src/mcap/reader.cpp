@@ -116,6 +116,9 @@ class FileReader {
         if (chunk(content, at, /*quiet=*/false)) return next;
         ++summary_.chunks_skipped;
         return std::nullopt;
+      case detail::kAttachment:
+        if (const std::string error = attachment(content); !error.empty()) problem(at, error);
+        return next;
       case detail::kDataEnd:
         data_end_ = true;
         return next;
@@ -185,6 +188,25 @@ class FileReader {
     return "";
   }
 
+  std::string attachment(std::span<const std::uint8_t> content) {
+    Decoder d(content);
+    Attachment a;
+    a.log_time_ns = d.u64();
+    d.u64();  // create time
+    a.name = d.string();
+    a.media_type = d.string();
+    const auto data = d.bytes(d.u64());
+    const std::uint64_t covered = content.size() - d.left();
+    const std::uint32_t crc = d.u32();
+    if (d.failed()) return "an attachment record shorter than its fields; left out";
+    if (crc != 0 && detail::crc32(0, content.first(covered)) != crc) {
+      return "attachment '" + a.name + "': CRC mismatch; left out";
+    }
+    a.data.assign(reinterpret_cast<const char*>(data.data()), data.size());
+    visitor_.on_attachment(a);
+    return "";
+  }
+
   /// A chunk's records, decompressed and checked, or nothing (with a problem unless quiet).
   std::optional<std::vector<std::uint8_t>> chunkRecords(std::span<const std::uint8_t> content,
                                                         std::uint64_t at, bool quiet) {
@@ -239,7 +261,8 @@ class FileReader {
       if (op == detail::kSchema) error = schema(body);
       if (op == detail::kChannel) error = channel(body);
       if (op == detail::kMessage) error = message(body);
-      if (!error.empty()) problem(at, "in the chunk at byte " + std::to_string(inner) + ": " + error);
+      if (!error.empty())
+        problem(at, "in the chunk at byte " + std::to_string(inner) + ": " + error);
       inner += kRecordHeader + length;
     }
     return true;
@@ -270,8 +293,8 @@ class FileReader {
       if (!chunkRecords(bytes_.subspan(at + kRecordHeader, length), at, /*quiet=*/true)) {
         continue;
       }
-      problem(from, "skipped " + std::to_string(at - from) + " bytes to the next intact chunk, at offset " +
-                        std::to_string(at));
+      problem(from, "skipped " + std::to_string(at - from) +
+                        " bytes to the next intact chunk, at offset " + std::to_string(at));
       return at;
     }
     problem(from, "no intact chunk after this offset");
@@ -306,7 +329,8 @@ class FileReader {
         problem(footer_at, "the footer's summary start lies after the footer");
         return;
       }
-      const auto covered = bytes_.subspan(summary_start, footer_at + kFooterRecord - 4 - summary_start);
+      const auto covered =
+          bytes_.subspan(summary_start, footer_at + kFooterRecord - 4 - summary_start);
       if (detail::crc32(0, covered) != crc) {
         problem(summary_start, "summary CRC mismatch");
         return;
@@ -342,12 +366,14 @@ core::Result<Contents> readAll(const std::string& path) {
   visitor.on_schema = [&](const Schema& s) { contents.schemas[s.id] = s; };
   visitor.on_channel = [&](const Channel& c) { contents.channels[c.id] = c; };
   visitor.on_message = [&](const Message& m) { contents.messages.push_back(m); };
+  visitor.on_attachment = [&](const Attachment& a) { contents.attachments.push_back(a); };
   auto summary = read(path, visitor);
   if (!summary) return summary.error();
   contents.summary = std::move(summary).value();
   // Chunks may overlap in time; a capture is replayed and reprocessed in the order received.
-  std::stable_sort(contents.messages.begin(), contents.messages.end(),
-                   [](const Message& a, const Message& b) { return a.log_time_ns < b.log_time_ns; });
+  std::stable_sort(
+      contents.messages.begin(), contents.messages.end(),
+      [](const Message& a, const Message& b) { return a.log_time_ns < b.log_time_ns; });
   return contents;
 }
 

@@ -13,8 +13,7 @@ namespace monorail::mcap {
 namespace detail {
 std::uint32_t crc32(std::uint32_t crc, std::span<const std::uint8_t> bytes) {
   // zlib's crc32 is the CRC-32 (ISO-HDLC) that MCAP names; it takes at most 4 GiB a call.
-  return static_cast<std::uint32_t>(
-      ::crc32(crc, bytes.data(), static_cast<uInt>(bytes.size())));
+  return static_cast<std::uint32_t>(::crc32(crc, bytes.data(), static_cast<uInt>(bytes.size())));
 }
 }  // namespace detail
 
@@ -98,8 +97,8 @@ core::Result<std::uint16_t> Writer::addChannel(std::uint16_t schema_id, const st
                        std::to_string(schema_id) + ", which was not added"};
   }
   if (channels_.size() >= 0xFFFF) return core::Error{path_ + ": too many channels"};
-  Channel channel{static_cast<std::uint16_t>(channels_.size()), schema_id, topic,
-                  message_encoding, metadata};
+  Channel channel{static_cast<std::uint16_t>(channels_.size()), schema_id, topic, message_encoding,
+                  metadata};
   std::vector<std::uint8_t> bytes;
   Encoder e(bytes);
   encodeChannel(e, channel);
@@ -134,6 +133,24 @@ core::Result<core::Success> Writer::write(std::uint16_t channel_id, std::uint64_
   return core::Success{};
 }
 
+core::Result<core::Success> Writer::addAttachment(const Attachment& attachment) {
+  std::vector<std::uint8_t> bytes;
+  Encoder e(bytes);
+  const std::size_t at = e.beginRecord(detail::kAttachment);
+  e.u64(attachment.log_time_ns);
+  e.u64(attachment.log_time_ns);  // create time: when it was attached
+  e.string(attachment.name);
+  e.string(attachment.media_type);
+  e.u64(attachment.data.size());
+  e.bytes({reinterpret_cast<const std::uint8_t*>(attachment.data.data()), attachment.data.size()});
+  // The CRC covers the record's fields before it, from the log time on.
+  e.u32(detail::crc32(0, std::span(bytes).subspan(at + 8)));
+  e.endRecord(at);
+  attachment_indexes_.push_back({file_offset_, bytes.size(), attachment.log_time_ns,
+                                 attachment.data.size(), attachment.name, attachment.media_type});
+  return writeOut(bytes);
+}
+
 core::Result<core::Success> Writer::writeChunkRecord() {
   std::vector<std::uint8_t> compressed;
   std::string compression;
@@ -162,7 +179,7 @@ core::Result<core::Success> Writer::writeChunkRecord() {
   e.bytes(records);
   e.endRecord(at);
   ChunkIndexEntry index{chunk_start_ns_, chunk_end_ns_, file_offset_, bytes.size(),
-                        records.size(), chunk_.size(), {}, 0};
+                        records.size(),  chunk_.size(), {},           0};
   const std::size_t indexes_start = bytes.size();
   for (const auto& [channel_id, entries] : chunk_index_) {
     index.message_index_offsets[channel_id] = file_offset_ + bytes.size();
@@ -213,7 +230,8 @@ core::Result<core::Success> Writer::finish() {
   };
   std::vector<Group> groups;
   const auto group = [&](std::uint8_t opcode, std::size_t from) {
-    if (summary.size() > from) groups.push_back({opcode, summary_start + from, summary.size() - from});
+    if (summary.size() > from)
+      groups.push_back({opcode, summary_start + from, summary.size() - from});
   };
   std::size_t from = summary.size();
   for (const Schema& schema : schemas_) encodeSchema(s, schema);
@@ -241,11 +259,24 @@ core::Result<core::Success> Writer::finish() {
   }
   group(detail::kChunkIndex, from);
   from = summary.size();
+  for (const AttachmentIndexEntry& index : attachment_indexes_) {
+    at = s.beginRecord(detail::kAttachmentIndex);
+    s.u64(index.offset);
+    s.u64(index.length);
+    s.u64(index.log_time_ns);
+    s.u64(index.log_time_ns);
+    s.u64(index.data_size);
+    s.string(index.name);
+    s.string(index.media_type);
+    s.endRecord(at);
+  }
+  group(detail::kAttachmentIndex, from);
+  from = summary.size();
   at = s.beginRecord(detail::kStatistics);
   s.u64(message_count_);
   s.u16(static_cast<std::uint16_t>(schemas_.size()));
   s.u32(static_cast<std::uint32_t>(channels_.size()));
-  s.u32(0);  // attachments
+  s.u32(static_cast<std::uint32_t>(attachment_indexes_.size()));
   s.u32(0);  // metadata
   s.u32(static_cast<std::uint32_t>(chunk_indexes_.size()));
   s.u64(start_ns_);
@@ -274,8 +305,8 @@ core::Result<core::Success> Writer::finish() {
   s.bytes(detail::kMagic);
   end.insert(end.end(), summary.begin(), summary.end());
   auto written = writeOut(end);
-  const bool flushed = std::fflush(file_) == 0 &&
-                       (!options_.sync_chunks || ::fdatasync(fileno(file_)) == 0);
+  const bool flushed =
+      std::fflush(file_) == 0 && (!options_.sync_chunks || ::fdatasync(fileno(file_)) == 0);
   const bool file_closed = std::fclose(file_) == 0;
   if (!closed) return closed;
   if (!written) return written;

@@ -39,10 +39,19 @@ struct Channel {
 
 struct Message {
   std::uint16_t channel_id = 0;
-  std::uint32_t sequence = 0;      ///< per channel: 1, 2, 3, ...
-  std::uint64_t log_time_ns = 0;   ///< when the recorder received it
+  std::uint32_t sequence = 0;         ///< per channel: 1, 2, 3, ...
+  std::uint64_t log_time_ns = 0;      ///< when the recorder received it
   std::uint64_t publish_time_ns = 0;  ///< the sample's source timestamp
   std::vector<std::uint8_t> data;
+};
+
+/// A file kept in the capture beside the messages: a crane's configuration and survey, so
+/// that the capture can be reprocessed as its services ran.
+struct Attachment {
+  std::string name;  ///< e.g. crane-1/crane.toml
+  std::string media_type;
+  std::uint64_t log_time_ns = 0;
+  std::string data;
 };
 
 enum class Compression { kNone, kZstd };
@@ -76,6 +85,8 @@ class Writer {
   core::Result<core::Success> write(std::uint16_t channel_id, std::uint64_t log_time_ns,
                                     std::uint64_t publish_time_ns,
                                     std::span<const std::uint8_t> data);
+  /// Writes an attachment at once, outside the chunks.
+  core::Result<core::Success> addAttachment(const Attachment& attachment);
   /// Writes out the open chunk, if it has messages, and flushes it to the disk.
   core::Result<core::Success> closeChunk();
   /// Closes the chunk, writes the summary and footer, closes the file. Once.
@@ -110,6 +121,11 @@ class Writer {
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
   std::uint64_t chunk_start_ns_ = 0, chunk_end_ns_ = 0;
   std::vector<ChunkIndexEntry> chunk_indexes_;
+  struct AttachmentIndexEntry {
+    std::uint64_t offset, length, log_time_ns, data_size;
+    std::string name, media_type;
+  };
+  std::vector<AttachmentIndexEntry> attachment_indexes_;
   std::uint64_t message_count_ = 0;
   std::uint64_t start_ns_ = 0, end_ns_ = 0;
   bool finished_ = false;
@@ -126,6 +142,7 @@ struct Visitor {
   std::function<void(const Schema&)> on_schema = [](const Schema&) {};
   std::function<void(const Channel&)> on_channel = [](const Channel&) {};
   std::function<void(const Message&)> on_message = [](const Message&) {};
+  std::function<void(const Attachment&)> on_attachment = [](const Attachment&) {};
 };
 
 struct ReadSummary {
@@ -146,6 +163,7 @@ struct Contents {
   std::map<std::uint16_t, Schema> schemas;
   std::map<std::uint16_t, Channel> channels;
   std::vector<Message> messages;  ///< in log-time order; file order among equal times
+  std::vector<Attachment> attachments;
   ReadSummary summary;
 };
 core::Result<Contents> readAll(const std::string& path);

@@ -58,7 +58,8 @@ class RawTopic {
 
 /// The leading `count` strings of CDR bytes: the key of a dispose or unregister, which carries
 /// nothing else. Nothing where the bytes do not hold them.
-std::optional<std::vector<std::string>> leadingStrings(std::span<const std::uint8_t> cdr, int count);
+std::optional<std::vector<std::string>> leadingStrings(std::span<const std::uint8_t> cdr,
+                                                       int count);
 
 /// The number of leading string keys of the project's type `type_name` (monorail::StopTarget:
 /// 2); 0 where it is not one of the project's.
