@@ -267,11 +267,12 @@ void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s)
       if (!held_ns && a.phase == monorail_STOP_HELD) held_ns = a.t_ns;
     }
     const double truth = last ? truthAt(s, last->t_ns) : std::nan("");
+    char held[32] = "never";
+    if (held_ns) std::snprintf(held, sizeof held, "%.2f", seconds(*held_ns));
     char row[256];
     std::snprintf(row, sizeof row, "| %s | %.3f | %s | %s | %.3f | %+.3f |\n", target.target_id,
-                  target.chainage_m, held_ns ? std::to_string(seconds(*held_ns)).c_str() : "never",
-                  last ? phaseName(last->phase) : "-", last ? last->distance_to_go_m : std::nan(""),
-                  truth - target.chainage_m);
+                  target.chainage_m, held, last ? phaseName(last->phase) : "-",
+                  last ? last->distance_to_go_m : std::nan(""), truth - target.chainage_m);
     md << row;
   }
   std::vector<double> errors;

@@ -22,6 +22,9 @@ core::Result<core::Success> decodeCdr(std::span<const std::uint8_t> cdr,
     return core::Error{std::string(descriptor.m_typename) + ": " + std::to_string(cdr.size()) +
                        " bytes without a CDR encapsulation header"};
   }
+  if (cdr.size() == 4) {
+    return core::Error{std::string(descriptor.m_typename) + ": a CDR header and no sample"};
+  }
   // Identifiers (XTypes 7.6.3.1.2): 0/1 XCDR1 big/little endian, 6..11 XCDR2 kinds; odd is LE.
   const bool little = (cdr[1] & 1) != 0;
   const std::uint32_t version = cdr[1] >= 6 ? kXcdr2 : kXcdr1;
