@@ -8,7 +8,6 @@ namespace monorail::nodes {
 
 class Report {
  public:
-  virtual ~Report() = default;
   std::uint64_t samples_in = 0;
   std::uint64_t samples_out = 0;
   std::uint64_t samples_rejected = 0;
