@@ -22,6 +22,29 @@ Result<Success> validate(const DriverModelConfig& c) {
   return Success{};
 }
 
+DriveState driveStep(const DriverModelConfig& config, const DriveState& state, double commanded_mps,
+                     double h_s, double* jerk_mps3) {
+  double wanted = (commanded_mps - state.v_mps) / config.response_time_s;
+  if (commanded_mps <= 0.0 && state.v_mps > 0.0) {
+    wanted = std::min(wanted, -config.min_stop_deceleration_mps2);
+  }
+  wanted = std::clamp(wanted, -config.max_deceleration_mps2, config.max_acceleration_mps2);
+  const double h = h_s;
+  const double jerk =
+      std::clamp((wanted - state.a_mps2) / h, -config.max_jerk_mps3, config.max_jerk_mps3);
+  if (jerk_mps3 != nullptr) *jerk_mps3 = jerk;
+  DriveState next{state.s_m + state.v_mps * h + state.a_mps2 * h * h / 2 + jerk * h * h * h / 6,
+                  state.v_mps + state.a_mps2 * h + jerk * h * h / 2, state.a_mps2 + jerk * h};
+  if (next.v_mps <= 0.0 && commanded_mps <= 0.0) {
+    // Standing: the brakes hold the crane; the last step ends exactly at rest (a jump in
+    // acceleration on a knot, where the IMU's quadrature splits).
+    next.v_mps = 0.0;
+    next.a_mps2 = 0.0;
+    next.s_m = std::max(state.s_m, next.s_m);
+  }
+  return next;
+}
+
 DriverModel::DriverModel(const DriverModelConfig& config, double start_chainage_m)
     : config_(config), steps_{Step{start_chainage_m, 0.0, 0.0, 0.0}} {}
 
@@ -37,27 +60,9 @@ void DriverModel::advanceTo(double t_s) {
       pending_.pop_front();
     }
     Step& step = steps_.back();
-    // The acceleration the driver wants, within the drive's limits, and the jerk that moves
-    // the present acceleration towards it within the jerk limit.
-    double wanted = (commanded_mps_ - step.v_mps) / config_.response_time_s;
-    if (commanded_mps_ <= 0.0 && step.v_mps > 0.0) {
-      wanted = std::min(wanted, -config_.min_stop_deceleration_mps2);
-    }
-    wanted = std::clamp(wanted, -config_.max_deceleration_mps2, config_.max_acceleration_mps2);
-    const double jerk_limit = config_.max_jerk_mps3;
-    step.jerk_mps3 = std::clamp((wanted - step.a_mps2) / kStep_s, -jerk_limit, jerk_limit);
-    const double h = kStep_s;
-    Step next{step.s_m + step.v_mps * h + step.a_mps2 * h * h / 2 + step.jerk_mps3 * h * h * h / 6,
-              step.v_mps + step.a_mps2 * h + step.jerk_mps3 * h * h / 2,
-              step.a_mps2 + step.jerk_mps3 * h, 0.0};
-    if (next.v_mps <= 0.0 && commanded_mps_ <= 0.0) {
-      // Standing: the brakes hold the crane; the last step ends exactly at rest (a jump in
-      // acceleration on a knot, where the IMU's quadrature splits).
-      next.v_mps = 0.0;
-      next.a_mps2 = 0.0;
-      next.s_m = std::max(step.s_m, next.s_m);
-    }
-    steps_.push_back(next);
+    const DriveState next = driveStep(config_, {step.s_m, step.v_mps, step.a_mps2}, commanded_mps_,
+                                      kStep_s, &step.jerk_mps3);
+    steps_.push_back({next.s_m, next.v_mps, next.a_mps2, 0.0});
   }
 }
 

@@ -9,6 +9,36 @@ namespace monorail::core {
 
 namespace {
 
+/// Solutions further apart than this restart the advisor's model of the crane.
+constexpr double kLongestModelGap_s = 1.0;
+/// How far ahead the model runs at most: a crane from cruise speed is at rest well within it.
+constexpr double kPredictionHorizon_s = 120.0;
+/// The prediction's step: ten of crane control's. With 1 ms the advisor spent 0.35 ms on each
+/// solution near the target and fell behind at ten times real time; the rest point of a crane
+/// stopped from creep speed moves by under 0.5 mm with 10 ms (tested).
+constexpr double kPredictionStep_s = 0.01;
+/// Stands for "no braking point near yet".
+constexpr double kFarAway_m = 1e9;
+
+/// Runs the model of the crane (`drive`: t_s, state, commanded_mps) up to `end_s`, or until
+/// every pending command acts and `done` holds, in steps of at most `h_s`; a step ends where a
+/// command begins to act, so that the prediction does not depend on the step.
+template <typename Drive, typename Pending, typename Done>
+void runDrive(const DriverModelConfig& crane, Drive& drive, Pending& pending, double end_s,
+              double h_s, Done done) {
+  for (;;) {
+    while (!pending.empty() && pending.front().effective_s <= drive.t_s + 1e-9) {
+      drive.commanded_mps = pending.front().speed_mps;
+      pending.pop_front();
+    }
+    if (drive.t_s >= end_s - 1e-9 || (pending.empty() && done(drive.state))) return;
+    double h = std::min(h_s, end_s - drive.t_s);
+    if (!pending.empty()) h = std::min(h, pending.front().effective_s - drive.t_s);
+    drive.state = driveStep(crane, drive.state, drive.commanded_mps, h);
+    drive.t_s += h;
+  }
+}
+
 /// Standard normal cumulative distribution.
 double normalCdf(double x) {
   return 0.5 * std::erfc(-x / std::sqrt(2.0));
@@ -23,16 +53,14 @@ Result<Success> validate(const StopAdvisorConfig& c) {
            requireInRange("search_speed_mps", c.search_speed_mps, c.creep_speed_mps,
                           c.cruise_speed_mps),
            requireInRange("creep_distance_m", c.creep_distance_m, 0.05, 100.0),
-           requireInRange("braking_mps2", c.braking_mps2, 0.01, 5.0),
-           requireInRange("stop_braking_mps2", c.stop_braking_mps2, 0.01, 5.0),
-           requireInRange("reaction_delay_s", c.reaction_delay_s, 0.0, 10.0),
-           requireInRange("jerk_limit_mps3", c.jerk_limit_mps3, 0.01, 50.0),
            requireInRange("approach_margin_m", c.approach_margin_m, 0.0, 1000.0),
            requireInRange("standing_speed_mps", c.standing_speed_mps, 1e-4, 0.5),
            requireInRange("interval_z", c.interval_z, 1.0, 5.0),
+           requireInRange("max_creep_s", c.max_creep_s, 1.0, 3600.0),
        }) {
     if (!check) return check;
   }
+  if (auto crane = validate(c.crane); !crane) return Error{"crane." + crane.error().message};
   return Success{};
 }
 
@@ -76,39 +104,68 @@ StopAdvisory StopAdvisor::withoutPose(std::int64_t t_ns) {
 void StopAdvisor::setTarget(const StopTarget& target) {
   target_ = target;
   stop_commanded_ = false;
+  creep_commanded_ = false;
+  creep_expired_ = false;
 }
 
 void StopAdvisor::cancelTarget() {
   target_.reset();
   stop_commanded_ = false;
+  creep_commanded_ = false;
+  creep_expired_ = false;
 }
 
-double StopAdvisor::stoppingDistance_m(double speed_mps, double braking_mps2) const {
-  const double v = std::max(speed_mps, 0.0);
-  const double j = config_.jerk_limit_mps3;
-  const double reaction = v * config_.reaction_delay_s;
-  // The braking ramps up at the jerk limit; a slow crane stops within the ramp.
-  const double ramp_s = braking_mps2 / j;
-  const double ramp_speed_loss = 0.5 * j * ramp_s * ramp_s;
-  if (v <= ramp_speed_loss) {
-    const double t = std::sqrt(2.0 * v / j);
-    return reaction + 2.0 / 3.0 * v * t;
+void StopAdvisor::trackDrive(const FusedState& state) {
+  const double t_s = secondsFromNanoseconds(state.t_ns);
+  const double speed = std::max(state.speed_mps, 0.0);
+  // A first solution, a gap or time going back: start the model from a steady crane.
+  if (!drive_tracked_ || t_s <= drive_.t_s || t_s - drive_.t_s > kLongestModelGap_s) {
+    drive_ = {t_s, {state.chainage_m, speed, 0.0}, last_command_mps_.value_or(speed)};
+    drive_tracked_ = true;
+    return;
   }
-  const double ramp = v * ramp_s - j * ramp_s * ramp_s * ramp_s / 6.0;
-  const double after = v - ramp_speed_loss;
-  return reaction + ramp + after * after / (2.0 * braking_mps2);
+  runDrive(config_.crane, drive_, pending_, t_s, DriverModel::kStep_s,
+           [](const DriveState&) { return false; });
+  drive_.t_s = t_s;
+  // The acceleration stays the model's: the solution's speed is too noisy to differentiate.
+  drive_.state.s_m = state.chainage_m;
+  drive_.state.v_mps = speed;
 }
 
-double StopAdvisor::speedToStopWithin(double distance_m, double braking_mps2) const {
-  // The stopping distance grows with speed: bisect.
-  double low = 0.0;
-  double high = 2.0 * config_.cruise_speed_mps;
-  if (stoppingDistance_m(high, braking_mps2) <= distance_m) return high;
-  for (int i = 0; i < 50; ++i) {
-    const double middle = 0.5 * (low + high);
-    (stoppingDistance_m(middle, braking_mps2) <= distance_m ? low : high) = middle;
+void StopAdvisor::recordCommand(double t_s, double speed_mps) {
+  if (last_command_mps_ == speed_mps) return;
+  pending_.push_back({t_s + config_.crane.reaction_delay_s, speed_mps});
+  last_command_mps_ = speed_mps;
+}
+
+template <typename Reached>
+double StopAdvisor::predictedChainage_m(double speed_mps, Reached reached) const {
+  Drive drive = drive_;
+  std::deque<PendingCommand> pending = pending_;
+  if (last_command_mps_ != speed_mps) {
+    pending.push_back({drive.t_s + config_.crane.reaction_delay_s, speed_mps});
   }
-  return low;
+  runDrive(config_.crane, drive, pending, drive.t_s + kPredictionHorizon_s, kPredictionStep_s,
+           reached);
+  return drive.state.s_m;
+}
+
+double StopAdvisor::stoppingDistance_m(double speed_mps) const {
+  StopAdvisor steady(map_, config_);
+  FusedState state;
+  state.speed_mps = speed_mps;
+  steady.trackDrive(state);
+  return steady.predictedChainage_m(0.0, [](const DriveState& d) { return d.v_mps <= 0.0; });
+}
+
+bool StopAdvisor::nearTarget(double to_go_m, double speed_mps) const {
+  // Farther than a crane at cruise speed runs while reacting, responding and braking at its
+  // gentlest, nothing needs predicting yet.
+  const DriverModelConfig& crane = config_.crane;
+  const double v = std::max(speed_mps, config_.cruise_speed_mps);
+  const double reach = v * (crane.reaction_delay_s + crane.response_time_s + 1.0) +
+                       v * v / (2.0 * crane.min_stop_deceleration_mps2);
+  return to_go_m < reach + config_.approach_margin_m + config_.creep_distance_m;
 }
 
 std::optional<double> StopAdvisor::nextTag(double chainage_m) const {
@@ -120,6 +177,13 @@ std::optional<double> StopAdvisor::nextTag(double chainage_m) const {
 }
 
 StopAdvisory StopAdvisor::advise(const FusedState& state) {
+  trackDrive(state);
+  const StopAdvisory advisory = decide(state);
+  recordCommand(secondsFromNanoseconds(state.t_ns), advisory.advised_speed_mps);
+  return advisory;
+}
+
+StopAdvisory StopAdvisor::decide(const FusedState& state) {
   StopAdvisory advisory;
   advisory.t_ns = state.t_ns;
   if (!target_) return advisory;
@@ -151,7 +215,7 @@ StopAdvisory StopAdvisor::advise(const FusedState& state) {
       advisory.in_tolerance = true;
       return advisory;
     }
-    if (error + config_.interval_z * sigma < -target.tolerance_m) {
+    if (!creep_expired_ && error + config_.interval_z * sigma < -target.tolerance_m) {
       stop_commanded_ = false;  // surely short of it: creep on
     } else {
       advisory.phase = StopPhase::kStop;  // at rest where it should be, but unconfirmed
@@ -163,51 +227,47 @@ StopAdvisory StopAdvisor::advise(const FusedState& state) {
 
 StopAdvisory StopAdvisor::moving(const FusedState& state, StopAdvisory advisory) {
   const double to_go = advisory.distance_to_go_m;
-  const double speed = std::max(state.speed_mps, 0.0);
-  // From creep speed the drive stops gently; faster (off the curve) it brakes in earnest.
-  const double braking =
-      speed > 1.5 * config_.creep_speed_mps ? config_.braking_mps2 : config_.stop_braking_mps2;
-  if (stop_commanded_ || to_go <= stoppingDistance_m(speed, braking)) {
+  const bool near = nearTarget(to_go, state.speed_mps);
+  const auto at_rest = [](const DriveState& d) { return d.v_mps <= 0.0; };
+  if (stop_commanded_ || (near && predictedChainage_m(0.0, at_rest) >= target_->chainage_m)) {
     stop_commanded_ = true;
     advisory.phase = StopPhase::kStop;
     return advisory;
   }
-  const double braking_to_creep = to_go - config_.creep_distance_m;
-  if (braking_to_creep <= 0.0) {
-    advisory.phase = StopPhase::kCreep;
-    advisory.advised_speed_mps = config_.creep_speed_mps;
+  // Down to creep speed (within 10 %): the crane's first-order response never quite gets there.
+  const double creep = config_.creep_speed_mps;
+  const auto creeping = [creep](const DriveState& d) { return d.v_mps <= 1.1 * creep; };
+  const double creep_point = target_->chainage_m - config_.creep_distance_m;
+  const double down_to_creep = near ? predictedChainage_m(creep, creeping) : -kFarAway_m;
+  const bool braking_near = down_to_creep + config_.approach_margin_m >= creep_point;
+  // Near the target with a solution too loose to stop in tolerance: on at search speed to a tag
+  // before the target, whose fix will tighten it; braking waits for that fix.
+  const std::optional<double> tag = nextTag(state.chainage_m);
+  if (braking_near && config_.interval_z * state.sigma_chainage_m > target_->tolerance_m && tag &&
+      *tag < target_->chainage_m) {
+    creep_commanded_ = false;
+    advisory.phase = StopPhase::kUncertain;
+    advisory.advised_speed_mps = config_.search_speed_mps;
+    advisory.next_tag_chainage_m = tag;
     return advisory;
   }
-  // The fastest speed that can still come down to creep speed by the creep point: reaction at
-  // the present speed, then braking, v t_r + (v^2 - c^2) / 2a = d. Never below creep speed:
-  // near the creep point the curve asks for less (a reaction at speed leaves no room), and a
-  // crane crawling at 2 cm/s shakes no more than one standing, so its navigation took it for
-  // standing, held its speed at zero, and lost metres.
-  const double a = config_.braking_mps2;
-  const double t_r = config_.reaction_delay_s;
-  const double c = config_.creep_speed_mps;
-  const double allowed =
-      std::max(c, -a * t_r + std::sqrt(a * a * t_r * t_r + c * c + 2.0 * a * braking_to_creep));
-  advisory.advised_speed_mps = std::min(config_.cruise_speed_mps, allowed);
-  const double braking_distance =
-      config_.cruise_speed_mps * t_r +
-      (config_.cruise_speed_mps * config_.cruise_speed_mps - c * c) / (2.0 * a);
-  if (allowed < config_.cruise_speed_mps) {
-    advisory.phase = StopPhase::kBrake;
-  } else if (braking_to_creep < braking_distance + config_.approach_margin_m) {
-    advisory.phase = StopPhase::kApproach;
-  } else {
-    advisory.phase = StopPhase::kCruise;
+  const double t_s = secondsFromNanoseconds(state.t_ns);
+  if (down_to_creep >= creep_point && !creep_commanded_) {
+    creep_commanded_ = true;
+    creep_since_s_ = t_s;
   }
-  // Near the target with a solution too loose to stop in tolerance: creep on to a tag before
-  // the target, whose fix will tighten it.
-  const double sigma = state.sigma_chainage_m;
-  const std::optional<double> tag = nextTag(state.chainage_m);
-  if (advisory.phase != StopPhase::kCruise && config_.interval_z * sigma > target_->tolerance_m &&
-      tag && *tag < target_->chainage_m) {
-    advisory.phase = StopPhase::kUncertain;
-    advisory.advised_speed_mps = std::min(advisory.advised_speed_mps, config_.search_speed_mps);
-    advisory.next_tag_chainage_m = tag;
+  if (creep_commanded_ && t_s - creep_since_s_ > config_.max_creep_s) {
+    creep_expired_ = true;
+    stop_commanded_ = true;
+    advisory.phase = StopPhase::kStop;
+    return advisory;
+  }
+  if (creep_commanded_) {
+    advisory.advised_speed_mps = creep;
+    advisory.phase = state.speed_mps > 1.1 * creep ? StopPhase::kBrake : StopPhase::kCreep;
+  } else {
+    advisory.advised_speed_mps = config_.cruise_speed_mps;
+    advisory.phase = braking_near ? StopPhase::kApproach : StopPhase::kCruise;
   }
   return advisory;
 }

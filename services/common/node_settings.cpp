@@ -35,8 +35,14 @@ core::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
   core::StopAdvisorConfig& c = settings.node.advisor;
   c.cruise_speed_mps = s.number("cruise_speed_mps", c.cruise_speed_mps, 0.01, 10);
   c.creep_speed_mps = s.number("creep_speed_mps", c.creep_speed_mps, 0.01, 1);
-  c.braking_mps2 = s.number("braking_mps2", c.braking_mps2, 0.01, 5);
-  c.reaction_delay_s = s.number("reaction_delay_s", c.reaction_delay_s, 0, 10);
+  // Crane control's answer to a speed command, as commissioned (the advisor predicts with it).
+  core::DriverModelConfig& crane = c.crane;
+  crane.reaction_delay_s = s.number("reaction_delay_s", crane.reaction_delay_s, 0, 10);
+  crane.response_time_s = s.number("response_time_s", crane.response_time_s, 0.05, 30);
+  crane.max_deceleration_mps2 =
+      s.number("max_deceleration_mps2", crane.max_deceleration_mps2, 0.01, 5);
+  crane.max_jerk_mps3 = s.number("max_jerk_mps3", crane.max_jerk_mps3, 0.01, 20);
+  c.max_creep_s = s.number("max_creep_s", c.max_creep_s, 1, 3600);
   settings.pose_timeout_s = s.number("pose_timeout_s", settings.pose_timeout_s, 0.05, 10);
   settings.node.rate_hz = s.number("rate_hz", settings.node.rate_hz, 1, 1000);
   if (auto done = s.finish(); !done) return done.error();
