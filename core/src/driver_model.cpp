@@ -23,13 +23,12 @@ Result<Success> validate(const DriverModelConfig& c) {
 }
 
 DriveState driveStep(const DriverModelConfig& config, const DriveState& state, double commanded_mps,
-                     double h_s, double* jerk_mps3) {
+                     double h, double* jerk_mps3) {
   double wanted = (commanded_mps - state.v_mps) / config.response_time_s;
   if (commanded_mps <= 0.0 && state.v_mps > 0.0) {
     wanted = std::min(wanted, -config.min_stop_deceleration_mps2);
   }
   wanted = std::clamp(wanted, -config.max_deceleration_mps2, config.max_acceleration_mps2);
-  const double h = h_s;
   const double jerk =
       std::clamp((wanted - state.a_mps2) / h, -config.max_jerk_mps3, config.max_jerk_mps3);
   if (jerk_mps3 != nullptr) *jerk_mps3 = jerk;

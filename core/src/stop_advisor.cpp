@@ -13,12 +13,17 @@ namespace {
 constexpr double kLongestModelGap_s = 1.0;
 /// How far ahead the model runs at most: a crane from cruise speed is at rest well within it.
 constexpr double kPredictionHorizon_s = 120.0;
-/// The prediction's step: ten of crane control's. With 1 ms the advisor spent 0.35 ms on each
-/// solution near the target and fell behind at ten times real time; the rest point of a crane
-/// stopped from creep speed moves by under 0.5 mm with 10 ms (tested).
+/// The prediction's step: ten of crane control's. With 1 ms a closed-loop stop of 165 s took
+/// 1.25 s against 0.19 s, and the live advisor fell behind at ten times real time; the rest
+/// point of a crane stopped from creep speed moves by under 0.5 mm with 10 ms (tested).
 constexpr double kPredictionStep_s = 0.01;
-/// Stands for "no braking point near yet".
-constexpr double kFarAway_m = 1e9;
+/// Within this share above creep speed the crane counts as down to it: its first-order
+/// response never quite gets there.
+constexpr double kCreepReached = 1.1;
+
+bool atRest(const DriveState& d) {
+  return d.v_mps <= 0.0;
+}
 
 /// Runs the model of the crane (`drive`: t_s, state, commanded_mps) up to `end_s`, or until
 /// every pending command acts and `done` holds, in steps of at most `h_s`; a step ends where a
@@ -151,11 +156,10 @@ double StopAdvisor::predictedChainage_m(double speed_mps, Reached reached) const
 }
 
 double StopAdvisor::stoppingDistance_m(double speed_mps) const {
-  StopAdvisor steady(map_, config_);
-  FusedState state;
-  state.speed_mps = speed_mps;
-  steady.trackDrive(state);
-  return steady.predictedChainage_m(0.0, [](const DriveState& d) { return d.v_mps <= 0.0; });
+  Drive steady{0.0, {0.0, speed_mps, 0.0}, speed_mps};
+  std::deque<PendingCommand> stop{{config_.crane.reaction_delay_s, 0.0}};
+  runDrive(config_.crane, steady, stop, kPredictionHorizon_s, kPredictionStep_s, atRest);
+  return steady.state.s_m;
 }
 
 bool StopAdvisor::nearTarget(double to_go_m, double speed_mps) const {
@@ -228,18 +232,21 @@ StopAdvisory StopAdvisor::decide(const FusedState& state) {
 StopAdvisory StopAdvisor::moving(const FusedState& state, StopAdvisory advisory) {
   const double to_go = advisory.distance_to_go_m;
   const bool near = nearTarget(to_go, state.speed_mps);
-  const auto at_rest = [](const DriveState& d) { return d.v_mps <= 0.0; };
-  if (stop_commanded_ || (near && predictedChainage_m(0.0, at_rest) >= target_->chainage_m)) {
+  if (stop_commanded_ || (near && predictedChainage_m(0.0, atRest) >= target_->chainage_m)) {
     stop_commanded_ = true;
     advisory.phase = StopPhase::kStop;
     return advisory;
   }
-  // Down to creep speed (within 10 %): the crane's first-order response never quite gets there.
   const double creep = config_.creep_speed_mps;
-  const auto creeping = [creep](const DriveState& d) { return d.v_mps <= 1.1 * creep; };
+  const auto creeping = [creep](const DriveState& d) { return d.v_mps <= kCreepReached * creep; };
   const double creep_point = target_->chainage_m - config_.creep_distance_m;
-  const double down_to_creep = near ? predictedChainage_m(creep, creeping) : -kFarAway_m;
-  const bool braking_near = down_to_creep + config_.approach_margin_m >= creep_point;
+  // Where the crane, told to creep now, is down to creep speed: only while that is undecided.
+  const std::optional<double> down_to_creep =
+      near && !creep_commanded_ ? std::optional(predictedChainage_m(creep, creeping))
+                                : std::nullopt;
+  const bool braking_near =
+      creep_commanded_ ||
+      (down_to_creep && *down_to_creep + config_.approach_margin_m >= creep_point);
   // Near the target with a solution too loose to stop in tolerance: on at search speed to a tag
   // before the target, whose fix will tighten it; braking waits for that fix.
   const std::optional<double> tag = nextTag(state.chainage_m);
@@ -252,7 +259,7 @@ StopAdvisory StopAdvisor::moving(const FusedState& state, StopAdvisory advisory)
     return advisory;
   }
   const double t_s = secondsFromNanoseconds(state.t_ns);
-  if (down_to_creep >= creep_point && !creep_commanded_) {
+  if (down_to_creep && *down_to_creep >= creep_point) {
     creep_commanded_ = true;
     creep_since_s_ = t_s;
   }
@@ -264,7 +271,8 @@ StopAdvisory StopAdvisor::moving(const FusedState& state, StopAdvisory advisory)
   }
   if (creep_commanded_) {
     advisory.advised_speed_mps = creep;
-    advisory.phase = state.speed_mps > 1.1 * creep ? StopPhase::kBrake : StopPhase::kCreep;
+    advisory.phase =
+        state.speed_mps > kCreepReached * creep ? StopPhase::kBrake : StopPhase::kCreep;
   } else {
     advisory.advised_speed_mps = config_.cruise_speed_mps;
     advisory.phase = braking_near ? StopPhase::kApproach : StopPhase::kCruise;

@@ -31,12 +31,12 @@ struct DriveState {
   double a_mps2 = 0.0;
 };
 
-/// A step of `h_s` of crane control's law: the acceleration the driver wants towards
+/// A step of `h` seconds of crane control's law: the acceleration the driver wants towards
 /// `commanded_mps`, within the drive's limits, reached within the jerk limit; at rest with a
 /// stop commanded the brakes hold. DriverModel steps it every kStep_s; the stop advisor
 /// predicts with it. `jerk_mps3`, when given, receives the jerk held over the step.
 DriveState driveStep(const DriverModelConfig& config, const DriveState& state, double commanded_mps,
-                     double h_s, double* jerk_mps3 = nullptr);
+                     double h, double* jerk_mps3 = nullptr);
 
 class DriverModel final : public TrackMotion {
  public:
