@@ -46,3 +46,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 add_library(monorail_mcap src/mcap/writer.cpp src/mcap/reader.cpp)
 target_include_directories(monorail_mcap PUBLIC include)
 target_link_libraries(monorail_mcap PUBLIC monorail_core PRIVATE ZLIB::ZLIB PkgConfig::ZSTD)
+
+# What a capture says of its DDS samples' order, for the tools that feed them to the nodes
+# again (reprocess, replay).
+add_library(monorail_capture_dds src/dds/capture_targets.cpp)
+target_link_libraries(monorail_capture_dds PUBLIC monorail_dds monorail_mcap)

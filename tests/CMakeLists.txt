@@ -38,9 +38,10 @@ add_executable(adapter_tests
 target_link_libraries(adapter_tests PRIVATE monorail_adapters monorail_mcap GTest::gtest_main)
 gtest_discover_tests(adapter_tests DISCOVERY_MODE PRE_TEST)
 
-# The DDS edge's codecs for captures (CDR, recorded QoS, replay keys): no participant needed.
-add_executable(capture_codec_tests adapters/capture_codec_test.cpp)
-target_link_libraries(capture_codec_tests PRIVATE monorail_dds GTest::gtest_main)
+# The DDS edge's codecs for captures (CDR, recorded QoS, replay keys, the order of stop
+# targets): no participant needed.
+add_executable(capture_codec_tests adapters/capture_codec_test.cpp adapters/capture_targets_test.cpp)
+target_link_libraries(capture_codec_tests PRIVATE monorail_capture_dds GTest::gtest_main)
 gtest_discover_tests(capture_codec_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)

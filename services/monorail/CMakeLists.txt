@@ -15,4 +15,4 @@ add_executable(monorail
 )
 # reprocess runs the services' nodes (monorail_service: their configuration and the CDR of
 # their topics); neither it nor report opens a DDS participant.
-target_link_libraries(monorail PRIVATE monorail_adapters monorail_service monorail_mcap CLI11::CLI11)
+target_link_libraries(monorail PRIVATE monorail_adapters monorail_service monorail_capture_dds CLI11::CLI11)

@@ -26,6 +26,7 @@
 #include "../common/node_settings.hpp"
 #include "commands.hpp"
 #include "monorail/adapters/dds/capture_channels.hpp"
+#include "monorail/adapters/dds/capture_targets.hpp"
 #include "monorail/adapters/dds/cdr.hpp"
 #include "monorail/adapters/track_files.hpp"
 
@@ -153,50 +154,6 @@ Channels classify(const mcap::Contents& capture, const std::string& crane) {
   return channels;
 }
 
-/// A stop target or its end, and when the advisor took it: at the pose whose recorded advisory
-/// first shows the change of target, or else after the pose the recorder received before it.
-struct TimedTarget {
-  const mcap::Message* message;
-  dds::SampleKind kind;
-  std::optional<std::int64_t> after_pose_ns;  ///< the last recorded pose received before it
-  std::optional<std::int64_t> at_pose_ns;     ///< the pose its change of advice shows
-  bool dueAt(std::int64_t pose_ns) const {
-    if (at_pose_ns) return pose_ns >= *at_pose_ns;
-    return !after_pose_ns || *after_pose_ns < pose_ns;
-  }
-};
-
-/// The poses at which the recorded advice changed target: (pose time, new target id).
-std::vector<std::pair<std::int64_t, std::string>> targetChanges(
-    const std::vector<const mcap::Message*>& advisories) {
-  std::vector<std::pair<std::int64_t, std::string>> changes;
-  std::string current;
-  for (const mcap::Message* m : advisories) {
-    auto advisory = dds::decode<monorail_StopAdvisory>(m->data);
-    if (!advisory || advisory.value()->target_id == current) continue;
-    current = advisory.value()->target_id;
-    changes.emplace_back(advisory.value()->t_ns, current);
-  }
-  return changes;
-}
-
-/// Places each target at the recorded change of advice it caused, in order.
-void timeTargets(std::vector<TimedTarget>& targets,
-                 const std::vector<std::pair<std::int64_t, std::string>>& changes) {
-  std::size_t next = 0;
-  for (TimedTarget& target : targets) {
-    const auto key = dds::leadingStrings(target.message->data, 2);
-    if (!key) continue;
-    const std::string becomes = target.kind == dds::SampleKind::kData ? (*key)[1] : "";
-    for (std::size_t i = next; i < changes.size(); ++i) {
-      if (changes[i].second != becomes) continue;
-      target.at_pose_ns = changes[i].first;
-      next = i + 1;
-      break;
-    }
-  }
-}
-
 /// Runs the three nodes of one crane as the services do, with the fusion answering the SINS
 /// directly.
 class Chain {
@@ -218,7 +175,7 @@ class Chain {
             [this](const monorail_StopAdvisory& a) { record("StopAdvisory", dds::encode(a)); }) {}
 
   void setReads(std::vector<dds::Decoded<monorail_RfidRead>> reads) { reads_ = std::move(reads); }
-  void setTargets(std::vector<TimedTarget> targets) { targets_ = std::move(targets); }
+  void setTargets(std::vector<dds::TimedTarget> targets) { targets_ = std::move(targets); }
 
   void onBatch(const monorail_ImuBatch& batch, std::uint64_t log_time_ns) {
     log_time_ns_ = log_time_ns;
@@ -255,7 +212,7 @@ class Chain {
     }
     advisor_.onPose(pose);
   }
-  void applyTarget(const TimedTarget& target) {
+  void applyTarget(const dds::TimedTarget& target) {
     if (target.kind == dds::SampleKind::kData) {
       auto decoded = dds::decode<monorail_StopTarget>(target.message->data);
       if (!decoded) return advisor_report_.rejected(decoded.error().message);
@@ -279,7 +236,7 @@ class Chain {
   std::optional<monorail_NavCorrection> pending_correction_;
   std::vector<dds::Decoded<monorail_RfidRead>> reads_;
   std::size_t next_read_ = 0;
-  std::vector<TimedTarget> targets_;
+  std::vector<dds::TimedTarget> targets_;
   std::size_t next_target_ = 0;
   std::uint64_t log_time_ns_ = 0;
   std::map<std::string, std::vector<Output>> outputs_;
@@ -431,10 +388,7 @@ int runReprocess(const ReprocessOptions& options) {
   const Channels channels = classify(capture.value(), crane);
   const auto recorded = recordedOutputs(capture.value(), channels);
 
-  // The reads, and the targets placed after the poses the recorder received before them.
   std::vector<dds::Decoded<monorail_RfidRead>> reads;
-  std::vector<TimedTarget> targets;
-  std::optional<std::int64_t> last_pose_ns;
   std::optional<std::uint64_t> first_run_id;
   std::uint64_t bad_inputs = 0;
   const auto bad = [&](const std::string& topic, const mcap::Message& m, const core::Error& e) {
@@ -446,9 +400,7 @@ int runReprocess(const ReprocessOptions& options) {
   };
   for (const mcap::Message& m : capture.value().messages) {
     if (const auto out = channels.outputs.find(m.channel_id); out != channels.outputs.end()) {
-      if (out->second == "FusedPose") {
-        if (auto pose = dds::decode<monorail_FusedPose>(m.data)) last_pose_ns = pose.value()->t_ns;
-      } else if (out->second == "NavState" && !first_run_id) {
+      if (out->second == "NavState" && !first_run_id) {
         if (auto state = dds::decode<monorail_NavState>(m.data))
           first_run_id = state.value()->run_id;
       }
@@ -462,17 +414,12 @@ int runReprocess(const ReprocessOptions& options) {
         reads.push_back(std::move(read).value());
       else
         bad(in->second, m, read.error());
-    } else if (in->second == "StopTarget") {
-      targets.push_back({&m, channels.kinds.at(m.channel_id), last_pose_ns, std::nullopt});
     }
-  }
-  if (const auto advisories = recorded.find("StopAdvisory"); advisories != recorded.end()) {
-    timeTargets(targets, targetChanges(advisories->second));
   }
 
   Chain chain(settings.value());
   chain.setReads(std::move(reads));
-  chain.setTargets(std::move(targets));
+  chain.setTargets(dds::timedTargets(capture.value(), crane));
   std::size_t batches = 0, skipped = 0;
   for (const mcap::Message& m : capture.value().messages) {
     const auto in = channels.inputs.find(m.channel_id);

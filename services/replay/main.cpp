@@ -2,6 +2,8 @@
 // timestamps and their writers' QoS and partitions, paced by their log times (or as fast as the
 // readers take them). Disposes and unregisters go out as such, from the writer of the data.
 // A damaged capture is replayed as far as it is intact; what was wrong is said with offsets.
+// Replayed with the IMU into fresh services, stop targets go in step with the services' poses
+// (TargetsInStep), so that the services publish what was recorded.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +12,7 @@
 
 #include "../common/startup.hpp"
 #include "monorail/adapters/dds/capture_channels.hpp"
+#include "targets_in_step.hpp"
 
 namespace monorail {
 namespace {
@@ -22,7 +25,8 @@ struct ReplayOptions {
   double start_offset_s = 0;
   bool loop = false;
   double wait_for_readers_s = 5.0;
-  int readers = 1;  ///< each writer waits for this many readers
+  int readers = 1;                   ///< each writer waits for this many readers
+  bool targets_as_recorded = false;  ///< at their log times, not in step with the poses
   service::BusOptions bus;
 };
 
@@ -101,11 +105,11 @@ class Replayer {
     if (first == recorded_.messages.end()) return true;
     const std::uint64_t from =
         first->log_time_ns + static_cast<std::uint64_t>(options_.start_offset_s * 1e9);
-    const auto started = std::chrono::steady_clock::now();
+    auto started = std::chrono::steady_clock::now();
     for (const mcap::Message& m : recorded_.messages) {
       if (waitset.stopping()) return false;
-      const auto route = routes_.find(m.channel_id);
-      if (route == routes_.end() || m.log_time_ns < from) continue;
+      if (!routes_.contains(m.channel_id) || m.log_time_ns < from) continue;
+      if (in_step_ && in_step_->sentInStep(m)) continue;
       if (!options_.as_fast_as_possible) {
         const auto due = started + std::chrono::nanoseconds(static_cast<std::int64_t>(
                                        static_cast<double>(m.log_time_ns - from) / options_.rate));
@@ -115,16 +119,33 @@ class Replayer {
           waitset.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
         }
       }
-      const std::string failed =
-          route->second.topic->forward(route->second.writer, m.data, route->second.kind,
-                                       static_cast<std::int64_t>(m.publish_time_ns));
-      if (failed.empty()) {
-        ++sent_;
-      } else if (++failed_ <= 10) {
-        spdlog::error("message {} of channel {}: {}", m.sequence, m.channel_id, failed);
-      }
+      // The time a target held the IMU back shifts the pace of all that follows.
+      if (in_step_)
+        started += in_step_->sendDueBefore(
+            m, [&](const auto& t) { sendAcked(t); }, waitset);
+      send(m);
     }
     return true;
+  }
+
+  /// Stop targets in step with the poses of the services replayed into, where the IMU and the
+  /// targets are replayed and the poses are not (the services compute them anew).
+  void holdTargetsInStep() {
+    std::set<std::uint16_t> targets, imu;
+    bool poses_replayed = false;
+    for (const auto& [id, route] : routes_) {
+      const std::string topic = dds::ddsTopicOf(recorded_.channels.at(id));
+      if (topic == "StopTarget") targets.insert(id);
+      if (topic == "ImuBatch" && route.kind == dds::SampleKind::kData) imu.insert(id);
+      poses_replayed = poses_replayed || topic == "FusedPose";
+    }
+    // From an offset, the batch a target is due before may be left out: at log times then.
+    if (targets.empty() || imu.empty() || poses_replayed || options_.start_offset_s > 0) return;
+    in_step_ = std::make_unique<TargetsInStep>(recorded_, targets, imu, participant_);
+    spdlog::info(
+        "{} stop target samples go in step with the services' poses, as the recorded "
+        "advice took them",
+        in_step_->held());
   }
 
   /// Waits until the readers have acknowledged everything sent, at most 10 s.
@@ -140,6 +161,25 @@ class Replayer {
   std::uint64_t failed() const { return failed_; }
 
  private:
+  bool send(const mcap::Message& m) {
+    const Route& route = routes_.at(m.channel_id);
+    const std::string failed = route.topic->forward(route.writer, m.data, route.kind,
+                                                    static_cast<std::int64_t>(m.publish_time_ns));
+    if (failed.empty()) {
+      ++sent_;
+      return true;
+    }
+    if (++failed_ <= 10)
+      spdlog::error("message {} of channel {}: {}", m.sequence, m.channel_id, failed);
+    return false;
+  }
+  void sendAcked(const mcap::Message& m) {
+    if (send(m) && dds_wait_for_acks(routes_.at(m.channel_id).writer, DDS_SECS(5)) < 0) {
+      spdlog::warn("message {} of channel {}: not every reader acknowledged it within 5 s",
+                   m.sequence, m.channel_id);
+    }
+  }
+
   core::Result<dds_entity_t> writerFor(const std::string& topic, const std::string& type,
                                        const std::map<std::string, std::string>& metadata) {
     const std::string partition = metadata.contains("partition") ? metadata.at("partition") : "";
@@ -167,6 +207,7 @@ class Replayer {
   std::map<std::string, std::unique_ptr<dds::RawTopic>> topics_;
   std::map<std::pair<std::string, std::string>, dds::Entity> writers_;
   std::map<std::uint16_t, Route> routes_;
+  std::unique_ptr<TargetsInStep> in_step_;
   std::uint64_t sent_ = 0, failed_ = 0;
 };
 
@@ -190,6 +231,7 @@ int replay(const ReplayOptions& options, dds::ShutdownSignals& signals) {
                  ready.error().message.c_str());
     return 2;
   }
+  if (!options.targets_as_recorded) replayer.holdTargetsInStep();
   dds::WaitSet waitset(participant);
   signals.notify(waitset);
   replayer.waitForReaders(waitset);
@@ -228,6 +270,8 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--readers", options.readers, "readers each writer waits for (default 1)")
       ->check(CLI::Range(1, 100));
+  app.add_flag("--targets-as-recorded", options.targets_as_recorded,
+               "stop targets at their log times, not in step with the services' poses");
   service::addBusOptions(app, options.bus);
   if (auto done = service::startTool(app, argc, argv, "monorail-replay", options.bus)) return *done;
   try {
