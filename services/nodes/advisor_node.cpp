@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <utility>
+
 #include "monorail/adapters/dds/convert.hpp"
 
 namespace monorail::nodes {
@@ -36,6 +38,7 @@ void AdvisorNode::onTarget(const monorail_StopTarget& target, bool valid_data, b
 bool AdvisorNode::onPose(const monorail_FusedPose& pose) {
   if (std::string(pose.crane_id) != crane_id_) return false;
   ++report_.samples_in;
+  countPosesLost(pose);
   auto state = dds::fromDds(pose);
   if (!state) {
     report_.rejected(state.error().message);
@@ -50,6 +53,19 @@ bool AdvisorNode::onPose(const monorail_FusedPose& pose) {
     publish(advisory);
   }
   return true;
+}
+
+// The reader keeps the last poses only, so that a stalled advisor never holds the fusion back;
+// what it overwrote, or what never came, shows as a gap in the sequence of the SINS's run.
+void AdvisorNode::countPosesLost(const monorail_FusedPose& pose) {
+  const bool same_run = pose.run_id == pose_run_id_;
+  const std::uint64_t last = std::exchange(pose_sequence_, pose.sequence_number);
+  pose_run_id_ = pose.run_id;
+  if (!same_run || pose.sequence_number <= last + 1) return;
+  report_.lost(pose.sequence_number - last - 1, "FusedPose crane '" + crane_id_ + "' run " +
+                                                    std::to_string(pose.run_id) + ": sequence " +
+                                                    std::to_string(pose.sequence_number) +
+                                                    " after " + std::to_string(last));
 }
 
 void AdvisorNode::onPoseTimeout() {

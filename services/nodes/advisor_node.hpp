@@ -34,6 +34,7 @@ class AdvisorNode {
 
  private:
   void publish(const core::StopAdvisory& advisory);
+  void countPosesLost(const monorail_FusedPose& pose);
 
   std::string crane_id_;
   core::StopAdvisor advisor_;
@@ -42,6 +43,7 @@ class AdvisorNode {
   Publish publish_;
   std::string target_id_;
   std::int64_t last_pose_ns_ = 0;
+  std::uint64_t pose_run_id_ = 0, pose_sequence_ = 0;  ///< of the last pose
   std::int64_t last_input_ns_ = 0;  ///< of the last pose: the advisory reflects it
   bool without_pose_ = true;        ///< at the start, as after an outage: the first is sent
   core::StopPhase last_phase_ = core::StopPhase::kIdle;

@@ -45,7 +45,7 @@ void FusionNode::onState(const monorail_NavState& state) {
   }
   sequence_ = state.sequence_number;
   send(fusion_.update(*output.value().update));
-  publishPose(output.value().update->input_t_ns);
+  publishPose(state);
   publishFixes();
 }
 
@@ -64,7 +64,7 @@ void FusionNode::start(const monorail_NavState& state, const core::AlignmentResu
   spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_, chainage,
                sigma);
   send(fusion_.start(alignment, state.sample_period_ns, chainage, sigma));
-  publishPose(state.input_t_ns);
+  publishPose(state);
 }
 
 void FusionNode::send(const core::NavigationCorrection& correction) {
@@ -73,9 +73,10 @@ void FusionNode::send(const core::NavigationCorrection& correction) {
   outputs_.correction(sample);
 }
 
-void FusionNode::publishPose(std::int64_t input_t_ns) {
+void FusionNode::publishPose(const monorail_NavState& state) {
   monorail_FusedPose pose;
-  dds::toDds(settings_.crane_id, fusion_.latest(), input_t_ns, pose);
+  dds::toDds(settings_.crane_id, fusion_.latest(),
+             {state.run_id, state.sequence_number, state.input_t_ns}, pose);
   outputs_.pose(pose);
 }
 

@@ -37,7 +37,7 @@ class FusionNode {
  private:
   void start(const monorail_NavState& state, const core::AlignmentResult& alignment);
   void send(const core::NavigationCorrection& correction);
-  void publishPose(std::int64_t input_t_ns);
+  void publishPose(const monorail_NavState& state);
   void publishFixes();
 
   FusionNodeSettings settings_;

@@ -12,6 +12,14 @@ void Report::rejected(const std::string& what) {
   last_error_ = what;
 }
 
+void Report::lost(std::uint64_t count, const std::string& what) {
+  samples_lost += count;
+  if (++gaps_ <= 10 || gaps_ % 100 == 0) {
+    spdlog::warn("lost {} ({} so far, in {} gaps): {}", count, samples_lost, gaps_, what);
+  }
+  last_error_ = what;
+}
+
 void Report::error(const std::string& what) {
   spdlog::error("{}", what);
   last_error_ = what;

@@ -15,12 +15,16 @@ class Report {
   /// A bad sample: counted, logged (the first ten and then every hundredth), kept as the
   /// last error.
   void rejected(const std::string& what);
+  /// `count` samples that never reached the node: counted, logged (the first ten gaps and then
+  /// every hundredth), kept as the last error.
+  void lost(std::uint64_t count, const std::string& what);
   /// Something went wrong that is not one sample's fault: logged, kept as the last error.
   void error(const std::string& what);
   const std::string& lastError() const { return last_error_; }
 
  private:
   std::string last_error_;
+  std::uint64_t gaps_ = 0;
 };
 
 }  // namespace monorail::nodes

@@ -80,15 +80,18 @@ monorail_FusedPose plainPose(const std::string& crane, double chainage_m) {
   state.sigma_speed_mps = 0.001;
   state.position = {0.697, 2.03, 0.0};
   monorail_FusedPose pose;
-  dds::toDds(crane, state, state.t_ns, pose);
+  dds::toDds(crane, state, {1, 1, state.t_ns}, pose);
   return pose;
 }
 
 void garbagePose(dds::Participant& participant, const std::string& crane) {
-  std::vector<monorail_FusedPose> poses(3, plainPose(crane, 10.0));
+  std::vector<monorail_FusedPose> poses(4, plainPose(crane, 10.0));
   poses[0].chainage_m = kNaN;
   poses[1].sigma_chainage_m = -1.0;
   poses[2].q_nb[0] = 2.0;  // not a unit quaternion
+  // Numbered 1 to 3, then a sound pose numbered 7: three lost on the way.
+  for (std::size_t i = 0; i < poses.size(); ++i) poses[i].sequence_number = i + 1;
+  poses[3].sequence_number = 7;
   publishAll(participant, crane, poses);
 }
 

@@ -293,10 +293,12 @@ void toDds(const std::string& crane_id, const core::RfidEvent& event, monorail_R
   out.navigation_chainage_m = event.chainage_m;
 }
 
-void toDds(const std::string& crane_id, const core::FusedState& state, std::int64_t input_t_ns,
+void toDds(const std::string& crane_id, const core::FusedState& state, const PoseOrigin& origin,
            monorail_FusedPose& out) {
   out = {};
-  out.input_t_ns = input_t_ns;
+  out.run_id = origin.run_id;
+  out.sequence_number = origin.sequence_number;
+  out.input_t_ns = origin.input_t_ns;
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
   out.t_ns = state.t_ns;
   switch (state.status) {

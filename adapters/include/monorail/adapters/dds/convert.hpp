@@ -52,8 +52,13 @@ core::Result<core::RfidRead> fromDds(const monorail_RfidRead& in);
 void toDds(const std::string& crane_id, const core::FixRecord& fix, monorail_RailFix& out);
 void toDds(const std::string& crane_id, const core::RfidEvent& event, monorail_RailFix& out);
 
-// FusedPose, with the time of the last IMU sample it reflects.
-void toDds(const std::string& crane_id, const core::FusedState& state, std::int64_t input_t_ns,
+// FusedPose, numbered as the NavState it reflects.
+struct PoseOrigin {
+  std::uint64_t run_id = 0;
+  std::uint64_t sequence_number = 0;
+  std::int64_t input_t_ns = 0;  ///< the last IMU sample it reflects
+};
+void toDds(const std::string& crane_id, const core::FusedState& state, const PoseOrigin& origin,
            monorail_FusedPose& out);
 core::Result<core::FusedState> fromDds(const monorail_FusedPose& in);
 
