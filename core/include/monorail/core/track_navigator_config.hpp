@@ -41,9 +41,10 @@ struct TrackNavigatorConfig {
   double accel_bias_sigma_mps2 = 2.9e-4;  ///< turn-on bias, 1 sigma (30 micro-g)
   /// What the model has no state for (the compensation's residual under vibration, the rail
   /// constraints' noise correlated over seconds) shows as a slowly changing specific-force
-  /// error: a random walk of the accelerometer biases per metre travelled, (m/s^2)^2/m. With
-  /// this value the stop trial's NEES is 0.61: the sigma is pessimistic.
-  double vibration_bias_walk = 2e-11;
+  /// error: a random walk of the accelerometer biases per metre travelled, (m/s^2)^2/m. Swept
+  /// on the stop trial (README, "fusion"): from 2e-11 down to 2e-12 every figure improved and
+  /// the NEES rose from 0.61 to 0.80; at 1e-12 the sparse tags' trial made a false claim.
+  double vibration_bias_walk = 2e-12;
 
   // The rail's constraints. The cab sways and heaves on its suspension and the rail lies off
   // its surveyed line by its irregularity, so these are the spread of both, as measured on the
