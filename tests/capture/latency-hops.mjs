@@ -1,0 +1,61 @@
+// Where the services' latency goes, hop by hop, from a capture's source timestamps (one clock
+// on one machine): ImuBatch to the NavState, the FusedPose and the StopAdvisory that reflect
+// its sample (matched by their input_t_ns). Batches of one sample, as the benchmark sends.
+//   node latency-hops.mjs CAPTURE.mcap CRANE
+import { readFile } from "node:fs/promises";
+import { McapIndexedReader } from "@mcap/core";
+import { decompress } from "fzstd";
+const [path, crane] = process.argv.slice(2);
+const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
+const bytes = new Uint8Array(await readFile(path));
+const reader = await McapIndexedReader.Initialize({
+  readable: { size: async () => BigInt(bytes.length), read: async (o, l) => bytes.subarray(Number(o), Number(o + l)) },
+  decompressHandlers,
+});
+/// Reads the leading fields of a sample: XCDR1 little endian as Cyclone sent it, each field
+/// aligned to its size from the body's start (after the 4-byte encapsulation header).
+function cursor(data) {
+  const view = new DataView(data.buffer, data.byteOffset + 4, data.byteLength - 4);
+  let at = 0;
+  return {
+    string() { at = (at + 3) & ~3; const n = view.getUint32(at, true); at += 4 + n; },
+    i64() { at = (at + 7) & ~7; const v = view.getBigInt64(at, true); at += 8; return v; },
+  };
+}
+const imu = new Map(), nav = new Map(), pose = new Map(); const adv = [];
+for await (const m of reader.readMessages({ topics: ["ImuBatch", "NavState", "FusedPose", "StopAdvisory"] })) {
+  const channel = reader.channelsById.get(m.channelId);
+  if (channel.metadata.get("partition") !== crane || channel.metadata.get("monorail.sample") !== "data") continue;
+  const c = cursor(m.data); c.string();
+  const pub = m.publishTime;
+  if (channel.topic === "ImuBatch") {
+    c.i64();                                    // sequence_number
+    imu.set(c.i64(), pub);                      // sensor_t_ns: its (one) sample's time
+  } else if (channel.topic === "NavState" || channel.topic === "FusedPose") {
+    c.i64(); c.i64(); c.i64();                  // run_id, sequence_number, t_ns
+    const input = c.i64();
+    const map = channel.topic === "NavState" ? nav : pose;
+    if (!map.has(input)) map.set(input, pub);
+  } else {
+    c.i64();                                    // t_ns
+    adv.push([c.i64(), pub]);                   // input_t_ns
+  }
+}
+const hops = { sins: [], fusion: [], advisor: [], total: [] };
+for (const [input, pub] of adv) {
+  if (!imu.has(input) || !nav.has(input) || !pose.has(input)) continue;
+  const i = imu.get(input), n = nav.get(input), p = pose.get(input);
+  hops.sins.push(Number(n - i) / 1e3);
+  hops.fusion.push(Number(p - n) / 1e3);
+  hops.advisor.push(Number(pub - p) / 1e3);
+  hops.total.push(Number(pub - i) / 1e3);
+}
+const q = (v, p) => { const s = [...v].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
+for (const [k, v] of Object.entries(hops)) {
+  console.log(`${k.padEnd(8)} n ${v.length} p50 ${q(v, .5).toFixed(0)} us p90 ${q(v, .9).toFixed(0)} us ` +
+              `p99 ${q(v, .99).toFixed(0)} us max ${q(v, 1).toFixed(0)} us`);
+}
+// Of the advisories over the total p99: which hop took most.
+const p99 = q(hops.total, .99); const worst = { sins: 0, fusion: 0, advisor: 0 };
+hops.total.forEach((t, j) => { if (t < p99) return; const m = ["sins", "fusion", "advisor"].reduce((a, b) => hops[a][j] >= hops[b][j] ? a : b); worst[m]++; });
+console.log("slowest hop of the advisories at or over the p99:", JSON.stringify(worst));
