@@ -108,13 +108,15 @@ StopAdvisory StopAdvisor::withoutPose(std::int64_t t_ns) {
 
 void StopAdvisor::setTarget(const StopTarget& target) {
   target_ = target;
-  stop_commanded_ = false;
-  creep_commanded_ = false;
-  creep_expired_ = false;
+  forgetStop();
 }
 
 void StopAdvisor::cancelTarget() {
   target_.reset();
+  forgetStop();
+}
+
+void StopAdvisor::forgetStop() {
   stop_commanded_ = false;
   creep_commanded_ = false;
   creep_expired_ = false;

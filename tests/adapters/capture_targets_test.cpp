@@ -102,6 +102,20 @@ TEST_F(CaptureTargets, WithoutAdviceATargetIsTakenAfterThePoseRecordedBeforeIt) 
   EXPECT_TRUE(targets[0].dueAt(20));
 }
 
+TEST_F(CaptureTargets, DamagedPosesAndAdviceAreLeftOut) {
+  pose(10);
+  target(kTarget, "stop-1");
+  add(kPose, {0x00, 0x01, 0x00, 0x00, 0xde, 0xad});      // cut short
+  add(kAdvisory, {0x00, 0x01, 0x00, 0x00, 0xff, 0xff});  // not an advisory
+  pose(20);
+  advisory(20, "stop-1");
+  const std::vector<TimedTarget> targets = timedTargets(capture_, "crane-1");
+  ASSERT_EQ(targets.size(), 1u);
+  EXPECT_EQ(targets[0].after_pose_ns, 10);
+  EXPECT_EQ(targets[0].at_pose_ns, 20);
+  EXPECT_EQ(recordedPoses(capture_, "crane-1").size(), 2u);
+}
+
 TEST_F(CaptureTargets, RecordedPosesKeepTheIMUSampleTheyReflect) {
   pose(10);
   pose(99, kOtherPose);

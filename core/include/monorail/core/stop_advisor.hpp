@@ -99,6 +99,8 @@ class StopAdvisor {
     double commanded_mps = 0.0;
   };
 
+  /// A new target, or none: what was commanded for the last one no longer holds.
+  void forgetStop();
   StopAdvisory decide(const FusedState& state);
   StopAdvisory moving(const FusedState& state, StopAdvisory advisory);
   std::optional<double> nextTag(double chainage_m) const;
