@@ -30,6 +30,7 @@ add_library(monorail_dds
   src/dds/recorded_qos.cpp
   src/dds/convert.cpp
   src/dds/endpoints.cpp
+  src/dds/listener.cpp
   src/dds/entity.cpp
   src/dds/qos.cpp
   src/dds/waitset.cpp

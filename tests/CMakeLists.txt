@@ -44,6 +44,18 @@ add_executable(capture_codec_tests adapters/capture_codec_test.cpp adapters/capt
 target_link_libraries(capture_codec_tests PRIVATE monorail_capture_dds GTest::gtest_main)
 gtest_discover_tests(capture_codec_tests DISCOVERY_MODE PRE_TEST)
 
+# The DDS wrappers in one process, with a participant on loopback: a domain for each build,
+# since the plain and the sanitized suites may run at once.
+add_executable(dds_adapter_tests adapters/dds_listener_test.cpp)
+target_link_libraries(dds_adapter_tests PRIVATE monorail_dds GTest::gtest_main)
+if(MONORAIL_SANITIZE)
+  target_compile_definitions(dds_adapter_tests PRIVATE MONORAIL_TEST_DOMAIN=25)
+else()
+  target_compile_definitions(dds_adapter_tests PRIVATE MONORAIL_TEST_DOMAIN=24)
+endif()
+gtest_discover_tests(dds_adapter_tests DISCOVERY_MODE PRE_TEST PROPERTIES
+  ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+
 add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE monorail_adapters GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE MONORAIL_TOOL="$<TARGET_FILE:monorail>")

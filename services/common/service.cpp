@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <sstream>
+#include <utility>
 
 #include "monorail/adapters/dds/convert.hpp"
 
@@ -204,6 +205,20 @@ void setUpLogging(const std::string& service, const std::string& level) {
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %n %l: %v");
   spdlog::set_level(spdlog::level::from_str(level));
+}
+
+void listenGuarded(std::optional<dds::DataListener>& slot, dds_entity_t reader, std::mutex& guard,
+                   Status& status, const std::string& what, std::function<void()> on_data) {
+  slot.emplace(
+      reader,
+      [&guard, on_data = std::move(on_data)] {
+        const std::lock_guard lock(guard);
+        on_data();
+      },
+      [&guard, &status, what](const std::string& failure) {
+        const std::lock_guard lock(guard);
+        status.error("handling " + what + ": " + failure);
+      });
 }
 
 }  // namespace monorail::service

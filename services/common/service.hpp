@@ -6,13 +6,17 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "../nodes/report.hpp"
 #include "monorail/adapters/dds/endpoints.hpp"
+#include "monorail/adapters/dds/listener.hpp"
 #include "monorail/adapters/dds/waitset.hpp"
 #include "monorail/core/result.hpp"
 #include "monorail/core/track_navigator_config.hpp"
@@ -100,15 +104,28 @@ class Status : public nodes::Report {
   std::chrono::steady_clock::time_point last_beat_{};
 };
 
+/// Starts `slot`'s listener on `reader`: its callback holds `guard` while it calls `on_data`,
+/// and a failure becomes `status`'s last error, naming `what` the reader takes.
+void listenGuarded(std::optional<dds::DataListener>& slot, dds_entity_t reader, std::mutex& guard,
+                   Status& status, const std::string& what, std::function<void()> on_data);
+
 /// The loop of a service: waits on its readers, calls `on_wake` with what woke it (empty on a
-/// timeout) until a shutdown signal, beating the heartbeat on the way.
+/// timeout) until a shutdown signal, beating the heartbeat on the way. It holds `guard` while it
+/// works, as the service's dds::DataListener callbacks do, so that the node and the status see
+/// one thread at a time.
 template <typename OnWake>
-void runLoop(dds::WaitSet& waitset, Status& status, OnWake&& on_wake) {
-  status.setState(monorail_SERVICE_RUNNING);
+void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& on_wake) {
+  {
+    const std::lock_guard lock(guard);
+    status.setState(monorail_SERVICE_RUNNING);
+  }
   while (!waitset.stopping()) {
-    on_wake(waitset.wait(DDS_MSECS(100)));
+    const std::vector<dds_entity_t> woken = waitset.wait(DDS_MSECS(100));
+    const std::lock_guard lock(guard);
+    on_wake(woken);
     status.beat();
   }
+  const std::lock_guard lock(guard);
   status.setState(monorail_SERVICE_STOPPING);
 }
 

@@ -2,8 +2,12 @@
 // (nodes::FusionNode). Each NavState of an update is answered at once with its correction;
 // reads are taken at the first update at or after their time, whenever they arrive. When the
 // SINS aligns anew (a new run), the fusion starts again where its last solution was.
+// NavStates are handled in Cyclone's receive thread as they arrive (dds::DataListener): the
+// chain's latency is one thread wake-up shorter.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <mutex>
+#include <optional>
 
 #include "../common/node_settings.hpp"
 #include "../common/startup.hpp"
@@ -31,14 +35,20 @@ class Fusion {
         node_(settings, map, status_,
               {[this](const monorail_NavCorrection& c) { status_.send(corrections_, c); },
                [this](const monorail_FusedPose& p) { status_.send(poses_, p); },
-               [this](const monorail_RailFix& f) { status_.send(fixes_, f); }}) {}
+               [this](const monorail_RailFix& f) { status_.send(fixes_, f); }}) {
+    service::listenGuarded(state_listener_, states_.handle(), guard_, status_, "NavStates",
+                           [this] { onWake(); });
+  }
 
+  /// Reads and the readers' statuses wake the service's own thread.
   void attach(dds::WaitSet& waitset) {
     waitset.attach(states_.handle());
     waitset.attach(reads_.handle());
   }
   service::Status& status() { return status_; }
+  std::mutex& guard() { return guard_; }
 
+  /// Holding guard().
   void onWake() {
     states_.updateStatus(status_.wire);
     reads_.updateStatus(status_.wire);
@@ -65,6 +75,9 @@ class Fusion {
   dds::Writer<monorail_RailFix> fixes_;
   service::Status status_;
   nodes::FusionNode node_;
+  std::mutex guard_;  ///< the node and the status, between the listener and the service's thread
+  /// Last: it goes first, before what its callback uses.
+  std::optional<dds::DataListener> state_listener_;
 };
 
 }  // namespace
@@ -86,6 +99,7 @@ int main(int argc, char** argv) {
     dds::WaitSet waitset(participant);
     fusion.attach(waitset);
     startup.signals().notify(waitset);
-    service::runLoop(waitset, fusion.status(), [&](const auto&) { fusion.onWake(); });
+    service::runLoop(waitset, fusion.status(), fusion.guard(),
+                     [&](const auto&) { fusion.onWake(); });
   });
 }

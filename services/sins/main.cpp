@@ -3,6 +3,7 @@
 // NavCorrection of that update (when a fusion is there) and takes it before the next, so the
 // distributed navigation computes what the offline one does.
 #include <chrono>
+#include <mutex>
 
 #include "../common/node_settings.hpp"
 #include "../common/startup.hpp"
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
     dds::WaitSet waitset(participant);
     waitset.attach(sins.imuReader());
     startup.signals().notify(waitset);
-    service::runLoop(waitset, sins.status(), [&](const auto&) { sins.onWake(); });
+    std::mutex unshared;  // the SINS has no listener: it waits for each correction itself
+    service::runLoop(waitset, sins.status(), unshared, [&](const auto&) { sins.onWake(); });
   });
 }

@@ -2,9 +2,13 @@
 // Every pose goes through the advisor; its advice is published at advisor.rate_hz of sensor
 // time and at once when the phase or the claim changes. When poses stop coming (the fusion or
 // the SINS died or stalled) it advises standing still, every 100 ms, until they return.
+// Poses are handled in Cyclone's receive thread as they arrive (dds::DataListener): the
+// chain's latency is one thread wake-up shorter.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <mutex>
+#include <optional>
 
 #include "../common/node_settings.hpp"
 #include "../common/startup.hpp"
@@ -27,14 +31,20 @@ class Advisor {
         advisories_(participant, advisory_topic_, crane_id_),
         status_(participant, "monorail-stop-advisor", settings.node.crane_id),
         node_(settings.node, map, status_,
-              [this](const monorail_StopAdvisory& a) { status_.send(advisories_, a); }) {}
+              [this](const monorail_StopAdvisory& a) { status_.send(advisories_, a); }) {
+    service::listenGuarded(pose_listener_, poses_.handle(), guard_, status_, "FusedPoses",
+                           [this] { onWake(); });
+  }
 
+  /// Targets, the readers' statuses and the watch of the poses wake the service's own thread.
   void attach(dds::WaitSet& waitset) {
     waitset.attach(poses_.handle());
     waitset.attach(targets_.handle());
   }
   service::Status& status() { return status_; }
+  std::mutex& guard() { return guard_; }
 
+  /// Holding guard().
   void onWake() {
     poses_.updateStatus(status_.wire);
     targets_.updateStatus(status_.wire);
@@ -71,6 +81,9 @@ class Advisor {
   std::chrono::steady_clock::time_point last_pose_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_safe_{};
   bool waiting_ = false;  ///< advising to stand for want of poses
+  std::mutex guard_;  ///< the node and the status, between the listener and the service's thread
+  /// Last: it goes first, before what its callback uses.
+  std::optional<dds::DataListener> pose_listener_;
 };
 
 }  // namespace
@@ -93,6 +106,7 @@ int main(int argc, char** argv) {
     dds::WaitSet waitset(participant);
     advisor.attach(waitset);
     startup.signals().notify(waitset);
-    service::runLoop(waitset, advisor.status(), [&](const auto&) { advisor.onWake(); });
+    service::runLoop(waitset, advisor.status(), advisor.guard(),
+                     [&](const auto&) { advisor.onWake(); });
   });
 }

@@ -1,0 +1,35 @@
+#pragma once
+// A reader's samples handled where they arrive: Cyclone calls the listener from its receive
+// thread as soon as it has put the data in the reader, instead of waking a waitset's thread
+// that then takes it. That is one thread wake-up less per sample and per hop of the chain
+// (README, "The DDS services": the latency measured both ways).
+//
+// The callback runs on Cyclone's thread, beside the service's own: whatever both touch needs a
+// lock. It must not block for long either, since the same thread carries the acknowledgements
+// the process's writers wait for.
+#include <dds/dds.h>
+
+#include <functional>
+#include <string>
+
+namespace monorail::dds {
+
+class DataListener {
+ public:
+  /// From now on calls `on_data` whenever data arrives at `reader`; an exception it throws
+  /// goes to `on_failure` with its message (Cyclone's thread must not see it).
+  DataListener(dds_entity_t reader, std::function<void()> on_data,
+               std::function<void(const std::string&)> on_failure);
+  /// Removes the listener; Cyclone waits for a call under way to finish.
+  ~DataListener();
+  DataListener(const DataListener&) = delete;
+  DataListener& operator=(const DataListener&) = delete;
+
+ private:
+  static void onDataAvailable(dds_entity_t reader, void* self);
+  dds_entity_t reader_;
+  std::function<void()> on_data_;
+  std::function<void(const std::string&)> on_failure_;
+};
+
+}  // namespace monorail::dds
