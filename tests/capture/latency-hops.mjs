@@ -4,32 +4,15 @@
 // Also how often the SINS had to wait for the fusion's correction of the update before (it
 // takes it before the next update), and its own time from the later of the two to its state.
 //   node latency-hops.mjs CAPTURE.mcap CRANE
-import { readFile } from "node:fs/promises";
-import { McapIndexedReader } from "@mcap/core";
-import { decompress } from "fzstd";
+import { openCapture, xcdrCursor } from "./capture-reader.mjs";
 const [path, crane] = process.argv.slice(2);
-const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
-const bytes = new Uint8Array(await readFile(path));
-const reader = await McapIndexedReader.Initialize({
-  readable: { size: async () => BigInt(bytes.length), read: async (o, l) => bytes.subarray(Number(o), Number(o + l)) },
-  decompressHandlers,
-});
-/// Reads the leading fields of a sample: XCDR1 little endian as Cyclone sent it, each field
-/// aligned to its size from the body's start (after the 4-byte encapsulation header).
-function cursor(data) {
-  const view = new DataView(data.buffer, data.byteOffset + 4, data.byteLength - 4);
-  let at = 0;
-  return {
-    string() { at = (at + 3) & ~3; const n = view.getUint32(at, true); at += 4 + n; },
-    i64() { at = (at + 7) & ~7; const v = view.getBigInt64(at, true); at += 8; return v; },
-  };
-}
+const reader = await openCapture(path);
 const imu = new Map(), nav = new Map(), pose = new Map(); const adv = [];
 const updates = [], corrections = new Map();  // NavStates in order; corrections by run:sequence
 for await (const m of reader.readMessages({ topics: ["ImuBatch", "NavState", "NavCorrection", "FusedPose", "StopAdvisory"] })) {
   const channel = reader.channelsById.get(m.channelId);
   if (channel.metadata.get("partition") !== crane || channel.metadata.get("monorail.sample") !== "data") continue;
-  const c = cursor(m.data); c.string();
+  const c = xcdrCursor(m.data); c.string();
   const pub = m.publishTime;
   if (channel.topic === "ImuBatch") {
     c.i64();                                    // sequence_number
