@@ -19,6 +19,7 @@ add_executable(core_tests
   core/track_filter_test.cpp
   core/track_map_test.cpp
   core/inertial_navigator_test.cpp
+  core/track_fusion_test.cpp
   core/track_navigator_test.cpp
   core/track_irregularity_test.cpp
 )

@@ -67,6 +67,7 @@ NavigationCorrection TrackFusion::start(const AlignmentResult& alignment,
   calibration_ = alignment.estimated_biases;
   last_constraint_ns_ = state.t_ns;
   corrections_.clear();
+  velocity_changes_.clear();
   along_track_correction_m_ = 0.0;
   consecutive_rejections_ = 0;
   integrity_lost_ = false;
@@ -79,6 +80,7 @@ NavigationCorrection TrackFusion::start(const AlignmentResult& alignment,
 
 NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
   takeReadsUntil(update.state.t_ns);
+  noteVelocityChange(update);
   EarthNavState state = update.state;
   filter_->predict(state, update.f_n, update.dt_s);
   filter_->addAccelBiasNoise(config_.vibration_bias_walk * std::abs(latest_.speed_mps) *
@@ -113,8 +115,31 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
   return {state, calibration_};
 }
 
+void TrackFusion::noteVelocityChange(const InertialUpdate& update) {
+  const Eigen::Vector3d g_n = earthQuantities(update.state.position, update.state.v_n).g_n;
+  velocity_changes_.push_back({update.state.t_ns, (update.f_n + g_n) * update.dt_s, update.dt_s});
+  const auto window_ns = static_cast<std::int64_t>(config_.still_window_s * kNanosecondsPerSecond);
+  while (velocity_changes_.front().t_ns <= update.state.t_ns - window_ns) {
+    velocity_changes_.pop_front();
+  }
+}
+
+double TrackFusion::windowAcceleration_mps2() const {
+  Eigen::Vector3d dv_n = Eigen::Vector3d::Zero();
+  double dt_s = 0.0;
+  for (const VelocityChange& change : velocity_changes_) {
+    dv_n += change.dv_n;
+    dt_s += change.dt_s;
+  }
+  return dv_n.norm() / dt_s;
+}
+
 bool TrackFusion::standingStill(double speed_mps, double stillness) const {
-  return std::abs(speed_mps) <= config_.still_speed_mps && stillness < config_.still_threshold;
+  // A quiet cab braking steadily shows no more spread than a standing one, so the spread alone
+  // would hold a crane still for the last centimetres of its stop; the mean acceleration tells
+  // them apart.
+  return std::abs(speed_mps) <= config_.still_speed_mps && stillness < config_.still_threshold &&
+         windowAcceleration_mps2() < config_.still_acceleration_mps2;
 }
 
 void TrackFusion::applyRailConstraints(const EarthNavState& state,

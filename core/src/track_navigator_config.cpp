@@ -27,6 +27,7 @@ Result<Success> validate(const TrackNavigatorConfig& c) {
            requireInRange("still_window_s", c.still_window_s, 0.05, 10.0),
            requireInRange("still_threshold", c.still_threshold, 1.0, 1e6),
            requireInRange("still_speed_mps", c.still_speed_mps, 0.0, 1.0),
+           requireInRange("still_acceleration_mps2", c.still_acceleration_mps2, 1e-4, 1.0),
            requireInRange("zero_velocity_sigma_mps", c.zero_velocity_sigma_mps, 1e-6, 1.0),
            requireInRange("fix_gate", c.fix_gate, 1.0, 1e6),
            requireInRange("integrity_rejections", c.integrity_rejections, 1.0, 100.0),

@@ -8,23 +8,15 @@
 #include <vector>
 
 #include "monorail/core/driver_model.hpp"
-#include "monorail/core/track_geometry.hpp"
+#include "straight_track.hpp"
 
 namespace monorail::core {
 namespace {
 
 /// A straight 1 km rail with tags at 100 m and 500 m.
 TrackMap straightMap() {
-  TrackGeometryConfig config;
-  config.segments = {{1000.0, 0.0, 0.0, 0.0, 0.0}};
-  const TrackGeometry geometry(config);
-  std::vector<TrackVertex> vertices;
-  for (double s = 0.0; s <= 1000.0; s += 10.0) {
-    vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
-  }
-  return TrackMap::build(vertices, {{"E2800000000000000000000A", 100.0, 0.01},
-                                    {"E2800000000000000000000B", 500.0, 0.01}})
-      .value();
+  return straightTrack(1000.0, {{"E2800000000000000000000A", 100.0, 0.01},
+                                {"E2800000000000000000000B", 500.0, 0.01}});
 }
 
 FusedState at(double chainage_m, double speed_mps, double sigma_m) {

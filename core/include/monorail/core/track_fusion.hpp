@@ -85,7 +85,15 @@ class TrackFusion {
     std::int64_t t_ns;
     double along_track_m;  ///< sum of the along-track corrections fed back until t_ns
   };
+  struct VelocityChange {
+    std::int64_t t_ns;
+    Eigen::Vector3d dv_n;  ///< what the IMU measured over one update, gravity taken out
+    double dt_s;
+  };
   void takeReadsUntil(std::int64_t t_ns);
+  void noteVelocityChange(const InertialUpdate& update);
+  /// The IMU's mean acceleration over the last still_window_s, from its specific force.
+  double windowAcceleration_mps2() const;
   bool standingStill(double speed_mps, double stillness) const;
   /// `projection` is of `state`: the map's search runs once per update before the feedback.
   void applyRailConstraints(const EarthNavState& state, const TrackProjection& projection);
@@ -103,6 +111,7 @@ class TrackFusion {
   std::vector<RfidRead> pending_reads_;  ///< by time, not yet taken
   double along_track_correction_m_ = 0.0;
   std::deque<CorrectionMark> corrections_;
+  std::deque<VelocityChange> velocity_changes_;
   int consecutive_rejections_ = 0;
   bool integrity_lost_ = false;
   std::optional<FixRecord> last_rejected_;
