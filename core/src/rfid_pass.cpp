@@ -19,7 +19,6 @@ Result<Success> validate(const RfidPassConfig& c) {
   for (auto check : {requireInRange("burst_gap_s", c.burst_gap_s, 0.01, 10.0),
                      requireInRange("antenna_offset_m", c.antenna_offset_m, -50.0, 50.0),
                      requireInRange("read_zone_m", c.read_zone_m, 0.05, 20.0),
-                     requireInRange("read_miss_probability", c.read_miss_probability, 0.0, 0.9),
                      requireInRange("min_reads_for_peak", c.min_reads_for_peak, 3.0, 1000.0)}) {
     if (!check) return check;
   }
@@ -114,6 +113,18 @@ std::optional<RfidPassDetector::Estimate> RfidPassDetector::rssiPeak(
                   std::sqrt(gradient.dot(covariance.bottomRightCorner<2, 2>() * gradient))};
 }
 
+double RfidPassDetector::readSpacing(const std::vector<Sample>& samples) {
+  // The median step: a round missed inside the burst doubles one step, not the median.
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    steps.push_back(samples[i].chainage_m - samples[i - 1].chainage_m);
+  }
+  if (steps.empty()) return 0.0;
+  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  return *middle;
+}
+
 RfidFix RfidPassDetector::fixOf(const SurveyedTag& tag, const Burst& burst) const {
   const std::vector<Sample>& samples = burst.samples;
   RfidFix fix;
@@ -122,17 +133,16 @@ RfidFix RfidPassDetector::fixOf(const SurveyedTag& tag, const Burst& burst) cons
   fix.imu_chainage_m = tag.chainage_m - config_.antenna_offset_m;
   const double first = samples.front().chainage_m;
   const double last = samples.back().chainage_m;
-  // Edges: the first read comes up to one read spacing inside the zone, uniformly, and the
+  // Edges: the first read comes up to one read spacing s inside the zone, uniformly, and the
   // last as far inside the other edge; at a steady speed over the burst the two offsets are
-  // one phase, so their middle is off by that phase less half a spacing (variance 1/12 of a
-  // spacing squared). Rounds missed at either edge add a geometric number of spacings each
-  // (variance q/(1-q)^2 for a miss probability q), of which the middle has half.
-  const double spacing =
-      samples.size() > 1 ? (last - first) / static_cast<double>(samples.size() - 1) : 0.0;
+  // one phase, so their middle is off by that phase less half a spacing (variance s^2/12).
+  // Rounds missed at the edges shorten the burst against the zone, by K spacings in all. Misses
+  // are independent, so the K rounds are split between the two edges in each way alike, and
+  // the middle is off by half the difference: with the phase, variance (K + 1)^2 s^2 / 12.
+  const double spacing = readSpacing(samples);
   const double edges = 0.5 * (first + last);
-  const double q = config_.read_miss_probability;
-  const double edges_sigma = std::max(spacing, kMinimumSpacing_m) *
-                             std::sqrt(1.0 / 12.0 + q / (2.0 * (1.0 - q) * (1.0 - q)));
+  const double missing_m = std::max(0.0, config_.read_zone_m - spacing - (last - first));
+  const double edges_sigma = (std::max(spacing, kMinimumSpacing_m) + missing_m) / std::sqrt(12.0);
   double abreast = edges;
   double timing_sigma = edges_sigma;
   if (fix.reads >= config_.min_reads_for_peak && last - first > 0.05) {

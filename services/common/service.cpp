@@ -144,8 +144,7 @@ core::Result<NavigationSettings> readNavigationSettings(const Config& config) {
   n.lookahead = static_cast<int>(s.integer("lookahead", n.lookahead, 1, 8));
   n.subsamples = static_cast<int>(s.integer("subsamples", n.subsamples, 1, 6));
   n.pass.antenna_offset_m = s.number("antenna_offset_m", n.pass.antenna_offset_m, -10, 10);
-  n.pass.read_miss_probability =
-      s.number("read_miss_probability", n.pass.read_miss_probability, 0, 0.99);
+  n.pass.read_zone_m = s.number("read_zone_m", n.pass.read_zone_m, 0.05, 20);
   if (auto done = s.finish(); !done) return done.error();
   if (compensation != "interpolated" && compensation != "paper") {
     return core::Error{"navigation.compensation: expected interpolated or paper"};

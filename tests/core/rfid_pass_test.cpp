@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <set>
+#include <vector>
 
 #include "monorail/core/track_geometry.hpp"
+#include "straight_track.hpp"
 
 namespace monorail::core {
 namespace {
@@ -88,9 +91,9 @@ TEST(RfidPassDetector, FixesLandOnTheTagWithAnHonestSigma) {
               nees / n);
   // THEN the fixes are unbiased and two centimetres good: the mean within 1 cm (the reads'
   // 1 ms stamps lag the true time by 0.5 ms, 1 mm at 2 m/s; the rest is the read timing and
-  // RSSI noise over ~40 fixes; measured -4 mm), the rms below 3 cm (measured 2.0 cm, where the
+  // RSSI noise over ~40 fixes; measured -4 mm), the rms below 3 cm (measured 1.8 cm, where the
   // RSSI peak alone gave 4.4 cm), and the normalised squared errors average between 0.5 and 2
-  // (their chi-square spread over 40 fixes is about 0.22 around 1; measured 1.36)
+  // (their chi-square spread over 40 fixes is about 0.22 around 1; measured 1.21)
   EXPECT_NEAR(sum / n, 0.0, 0.01);
   EXPECT_LT(std::sqrt(squares / n), 0.03);
   EXPECT_GT(nees / n, 0.5);
@@ -117,6 +120,44 @@ TEST(RfidPassDetector, ReportsEveryTagPassedUnreadAndEveryUnknownBurst) {
   EXPECT_GT(missed, 0);
   EXPECT_EQ(unknown, 1);
   EXPECT_EQ(run.fixes.size(), run.tags_read.size());
+}
+
+/// The fix of one burst of reads every 5 cm, the antenna from `first_m` to `last_m` against a
+/// tag at 100 m, with the navigation perfect. RSSI rises steadily, so no peak is fitted and
+/// the fix is the edges' alone.
+RfidFix edgesFixOfBurst(double first_m, double last_m) {
+  constexpr char kEpc[] = "E2800000000000000000000A";
+  const TrackMap map = straightTrack(200.0, {{kEpc, 100.0, 1e-6}});
+  RfidPassDetector detector(map, RfidPassConfig{});
+  constexpr double kStep_m = 0.05;
+  constexpr std::int64_t kRound_ns = 25'000'000;  // 2 m/s
+  const auto reads = static_cast<int>(std::lround((last_m - first_m) / kStep_m)) + 1;
+  for (int i = 0; i < reads; ++i) {
+    const double chainage = first_m + kStep_m * i;
+    detector.addRead({kRound_ns * i, 1, kEpc, 1, -70.0 + 10.0 * (chainage - first_m)}, chainage);
+  }
+  detector.advance(kRound_ns * reads + 1'000'000'000, last_m + 2.0);
+  const std::vector<RfidFix> fixes = detector.takeFixes();
+  EXPECT_EQ(fixes.size(), 1u);
+  return fixes.empty() ? RfidFix{} : fixes.front();
+}
+
+TEST(RfidPassDetector, ABurstShortOfTheZoneHasTheSigmaOfTheRoundsItMissed) {
+  // GIVEN a burst over the whole 1.2 m zone (its first and last reads half a step inside), and
+  // one that missed its first 30 cm
+  const RfidFix full = edgesFixOfBurst(99.425, 100.575);
+  const RfidFix shortened = edgesFixOfBurst(99.725, 100.575);
+  // THEN the whole one lands on the tag with the phase's sigma alone, a step over sqrt(12)
+  EXPECT_FALSE(full.from_rssi_peak);
+  EXPECT_NEAR(full.navigation_chainage_m, 100.0, 1e-9);
+  EXPECT_NEAR(full.sigma_m, 0.05 / std::sqrt(12.0), 1e-6);
+  // ... and the short one is off by half of what it missed; its sigma counts the 6 rounds
+  // missed, (6 + 1) steps over sqrt(12), so the error is within the sqrt(3) sigma that bounds
+  // a middle of equally likely splits (the sigma of the mean number of misses was 1.9 cm)
+  const double error = shortened.navigation_chainage_m - 100.0;
+  EXPECT_NEAR(error, 0.15, 1e-9);
+  EXPECT_NEAR(shortened.sigma_m, 0.35 / std::sqrt(12.0), 1e-6);
+  EXPECT_LE(error, std::sqrt(3.0) * shortened.sigma_m);
 }
 
 }  // namespace

@@ -21,9 +21,10 @@ namespace monorail::core {
 struct RfidPassConfig {
   double burst_gap_s = 0.5;            ///< a burst ends when its tag has been silent this long
   double antenna_offset_m = 0.0;       ///< antenna ahead of the IMU along the rail
-  double read_zone_m = 1.2;            ///< where a tag can answer (to judge missed tags)
-  int min_reads_for_peak = 6;          ///< fewer reads: the edges method
-  double read_miss_probability = 0.1;  ///< of the reader, per round in the zone
+  /// Where a tag can answer: a burst shorter than this missed rounds at its edges, and a tag
+  /// half of it behind the antenna without a read was missed.
+  double read_zone_m = 1.2;
+  int min_reads_for_peak = 6;  ///< fewer reads: the edges method
 };
 
 Result<Success> validate(const RfidPassConfig& config);
@@ -77,6 +78,8 @@ class RfidPassDetector {
   };
   /// Where RSSI peaks along the burst, or nothing without a clear peak inside it.
   static std::optional<Estimate> rssiPeak(const std::vector<Sample>& samples, double middle);
+  /// The chainage between consecutive reads of a burst, 0 with a single read.
+  static double readSpacing(const std::vector<Sample>& samples);
   RfidFix fixOf(const SurveyedTag& tag, const Burst& burst) const;
 
   const TrackMap& map_;

@@ -61,7 +61,7 @@ struct TrackNavigatorConfig {
   double still_threshold = 4.0;   ///< mean variance over noise variance below this: still
   double still_speed_mps = 0.05;  ///< and the navigation's speed below this
   /// And the IMU's mean acceleration over the window below this. Braking from creep speed is
-  /// about 0.1 m/s^2; a standing cab shows its tilt error, 30 micro-g times g.
+  /// about 0.1 m/s^2; a standing cab shows only its tilt error, about 3e-4 m/s^2 (30 micro-g).
   double still_acceleration_mps2 = 0.01;
   double zero_velocity_sigma_mps = 1e-3;
 
