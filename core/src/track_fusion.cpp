@@ -116,7 +116,8 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
 }
 
 void TrackFusion::noteVelocityChange(const InertialUpdate& update) {
-  const Eigen::Vector3d g_n = earthQuantities(update.state.position, update.state.v_n).g_n;
+  const Geodetic& at = update.state.position;
+  const Eigen::Vector3d g_n(0.0, 0.0, -normalGravity_mps2(at.lat_rad, at.h_m));
   velocity_changes_.push_back({update.state.t_ns, (update.f_n + g_n) * update.dt_s, update.dt_s});
   const auto window_ns = static_cast<std::int64_t>(config_.still_window_s * kNanosecondsPerSecond);
   while (velocity_changes_.front().t_ns <= update.state.t_ns - window_ns) {
