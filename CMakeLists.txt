@@ -28,10 +28,26 @@ if(MONORAIL_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(cmake/LayoutRule.cmake)
 
-add_subdirectory(core)
+# Product: what the services run. Laboratory: the simulated crane and the experiments on it.
+add_subdirectory(navigation)
+add_subdirectory(simulation)
+add_subdirectory(experiments)
 add_subdirectory(adapters)
 add_subdirectory(services)
+monorail_keep_out_of_the_laboratory(
+  "${PROJECT_SOURCE_DIR}/adapters"
+  "${PROJECT_SOURCE_DIR}/services/common"
+  "${PROJECT_SOURCE_DIR}/services/nodes"
+  "${PROJECT_SOURCE_DIR}/services/imu"
+  "${PROJECT_SOURCE_DIR}/services/sins"
+  "${PROJECT_SOURCE_DIR}/services/rfid-fusion"
+  "${PROJECT_SOURCE_DIR}/services/stop-advisor"
+  "${PROJECT_SOURCE_DIR}/services/dispatch"
+  "${PROJECT_SOURCE_DIR}/services/record"
+  "${PROJECT_SOURCE_DIR}/services/replay"
+  "${PROJECT_SOURCE_DIR}/services/monorail/operate")
 
 if(MONORAIL_BUILD_TESTS)
   enable_testing()

@@ -7,12 +7,16 @@ add_library(monorail_adapters
   src/line_reader.cpp
   src/nav_csv.cpp
   src/rfid_csv.cpp
-  src/scenario_file.cpp
-  src/simulation_csv.cpp
   src/track_files.cpp
 )
 target_include_directories(monorail_adapters PUBLIC include)
-target_link_libraries(monorail_adapters PUBLIC monorail_core PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(monorail_adapters PUBLIC monorail_navigation)
+
+# The simulator's files: scenarios (TOML) in, a simulated run's CSV files out.
+add_library(monorail_simulation_files src/simulation/scenario_file.cpp
+                                      src/simulation/simulation_csv.cpp)
+target_link_libraries(monorail_simulation_files PUBLIC monorail_adapters monorail_simulation
+                                                PRIVATE tomlplusplus::tomlplusplus)
 
 # The DDS edge: the topic types generated from idl/, thin RAII over the C API, QoS and
 # conversions. A library of its own, so only the services and their tests pay for Cyclone.
@@ -38,7 +42,7 @@ add_library(monorail_dds
 # The generated types' source goes into this library once (idlc_generate's target carries it
 # as an interface source, which every consumer would compile again); their header is public.
 target_include_directories(monorail_dds PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(monorail_dds PUBLIC monorail_core CycloneDDS::ddsc PRIVATE monorail_idl)
+target_link_libraries(monorail_dds PUBLIC monorail_navigation CycloneDDS::ddsc PRIVATE monorail_idl)
 
 # Capture files (MCAP): no DDS here, so the readers of captures (reports, tests) need none.
 find_package(ZLIB REQUIRED)
@@ -46,7 +50,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 add_library(monorail_mcap src/mcap/writer.cpp src/mcap/reader.cpp)
 target_include_directories(monorail_mcap PUBLIC include)
-target_link_libraries(monorail_mcap PUBLIC monorail_core PRIVATE ZLIB::ZLIB PkgConfig::ZSTD)
+target_link_libraries(monorail_mcap PUBLIC monorail_navigation PRIVATE ZLIB::ZLIB PkgConfig::ZSTD)
 
 # What a capture says of its DDS samples' order, for the tools that feed them to the nodes
 # again (reprocess, replay).

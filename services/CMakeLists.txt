@@ -7,6 +7,8 @@ foreach(service imu sins rfid-fusion stop-advisor sim dispatch)
   add_executable(monorail-${service} ${service}/main.cpp)
   target_link_libraries(monorail-${service} PRIVATE monorail_service)
 endforeach()
+# The simulated crane is laboratory: the scenario files and the stop trial's judgement.
+target_link_libraries(monorail-sim PRIVATE monorail_simulation_files monorail_experiments)
 
 # Capture and replay of the topics (issue 6).
 foreach(tool record replay)

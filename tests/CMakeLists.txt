@@ -1,32 +1,41 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(core_tests
-  core/alignment_test.cpp
-  core/cab_trajectory_test.cpp
-  core/coning_sculling_test.cpp
-  core/crane_dynamics_test.cpp
-  core/driver_model_test.cpp
-  core/earth_test.cpp
-  core/error_model_test.cpp
-  core/imu_sample_checker_test.cpp
-  core/interpolated_compensation_test.cpp
-  core/rfid_model_test.cpp
-  core/rfid_pass_test.cpp
-  core/rotation_test.cpp
-  core/stop_advisor_test.cpp
-  core/strapdown_test.cpp
-  core/track_filter_test.cpp
-  core/track_map_test.cpp
-  core/inertial_navigator_test.cpp
-  core/track_fusion_test.cpp
-  core/track_navigator_test.cpp
-  core/track_irregularity_test.cpp
+# What the services run, driven where a test needs a moving crane by the simulation (as PX4's
+# EKF tests drive it through a sensor simulator).
+add_executable(navigation_tests
+  navigation/alignment_test.cpp
+  navigation/coning_sculling_test.cpp
+  navigation/driver_model_test.cpp
+  navigation/earth_test.cpp
+  navigation/error_model_test.cpp
+  navigation/imu_sample_checker_test.cpp
+  navigation/inertial_navigator_test.cpp
+  navigation/interpolated_compensation_test.cpp
+  navigation/rfid_pass_test.cpp
+  navigation/rotation_test.cpp
+  navigation/stop_advisor_test.cpp
+  navigation/strapdown_test.cpp
+  navigation/track_filter_test.cpp
+  navigation/track_fusion_test.cpp
+  navigation/track_map_test.cpp
+  navigation/track_navigator_test.cpp
 )
 # libquadmath: the coning and sculling residuals are evaluated in quadruple precision.
-target_link_libraries(core_tests PRIVATE monorail_core GTest::gtest_main quadmath)
-target_compile_options(core_tests PRIVATE -Wno-pedantic)  # __float128 is a GNU extension
-gtest_discover_tests(core_tests DISCOVERY_MODE PRE_TEST)
+target_link_libraries(navigation_tests PRIVATE monorail_navigation monorail_simulation
+                                               GTest::gtest_main quadmath)
+target_compile_options(navigation_tests PRIVATE -Wno-pedantic)  # __float128 is a GNU extension
+gtest_discover_tests(navigation_tests DISCOVERY_MODE PRE_TEST)
+
+# The simulated crane itself: its dynamics, rail, cab and reader against closed forms.
+add_executable(simulation_tests
+  simulation/cab_trajectory_test.cpp
+  simulation/crane_dynamics_test.cpp
+  simulation/rfid_model_test.cpp
+  simulation/track_irregularity_test.cpp
+)
+target_link_libraries(simulation_tests PRIVATE monorail_simulation GTest::gtest_main)
+gtest_discover_tests(simulation_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(adapter_tests
   adapters/csv_test.cpp
@@ -66,7 +75,7 @@ gtest_discover_tests(cli_tests DISCOVERY_MODE PRE_TEST)
 if(MONORAIL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(strapdown_bench bench/strapdown_bench.cpp)
-  target_link_libraries(strapdown_bench PRIVATE monorail_core benchmark::benchmark)
+  target_link_libraries(strapdown_bench PRIVATE monorail_simulation benchmark::benchmark)
   # The services' end-to-end latency, listening beside them (tests/bench/dds-bench).
   add_executable(monorail-latency bench/dds_latency.cpp)
   target_link_libraries(monorail-latency PRIVATE monorail_service)

@@ -50,27 +50,28 @@ std::optional<double> parseFiniteDouble(std::string_view field) {
   return value;
 }
 
-core::Result<core::Success> parseNumericRecord(std::string_view line, std::span<double> values,
-                                               std::span<const char* const> names,
-                                               const std::string& where) {
+navigation::Result<navigation::Success> parseNumericRecord(std::string_view line,
+                                                           std::span<double> values,
+                                                           std::span<const char* const> names,
+                                                           const std::string& where) {
   constexpr std::size_t kMaxColumns = 16;
   std::array<std::string_view, kMaxColumns> fields;
   const std::size_t count = splitFields(line, fields);
   if (count != values.size()) {
-    return core::Error{where + ": expected " + std::to_string(values.size()) +
-                       " comma-separated fields, got " + std::to_string(count)};
+    return navigation::Error{where + ": expected " + std::to_string(values.size()) +
+                             " comma-separated fields, got " + std::to_string(count)};
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     const std::optional<double> value = parseFiniteDouble(fields[i]);
     if (!value) {
       const std::string column =
           i < names.size() ? " (" + std::string(names[i]) + ")" : std::string();
-      return core::Error{where + ": column " + std::to_string(i + 1) + column +
-                         ": expected a finite number, got " + quoteField(fields[i])};
+      return navigation::Error{where + ": column " + std::to_string(i + 1) + column +
+                               ": expected a finite number, got " + quoteField(fields[i])};
     }
     values[i] = *value;
   }
-  return core::Success{};
+  return navigation::Success{};
 }
 
 bool isEpc(std::string_view field) {
@@ -129,11 +130,11 @@ void appendSecondsFromNanoseconds(std::string& out, long long t_ns) {
   out.append(digits, static_cast<std::size_t>(length));
 }
 
-core::Result<std::unique_ptr<CsvFileWriter>> CsvFileWriter::create(const std::string& path,
-                                                                   const std::string& header) {
+navigation::Result<std::unique_ptr<CsvFileWriter>> CsvFileWriter::create(
+    const std::string& path, const std::string& header) {
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (file == nullptr) {
-    return core::Error{path + ": cannot open for writing: " + std::strerror(errno)};
+    return navigation::Error{path + ": cannot open for writing: " + std::strerror(errno)};
   }
   std::unique_ptr<CsvFileWriter> writer(new CsvFileWriter(path, file));
   writer->row() += header;
@@ -161,17 +162,17 @@ void CsvFileWriter::flush() {
   buffer_.clear();
 }
 
-core::Result<core::Success> CsvFileWriter::close() {
+navigation::Result<navigation::Success> CsvFileWriter::close() {
   if (file_ == nullptr) {
-    return core::Error{path_ + ": already closed"};
+    return navigation::Error{path_ + ": already closed"};
   }
   flush();
   const bool close_failed = std::fclose(file_) != 0;
   file_ = nullptr;
   if (write_failed_ || close_failed) {
-    return core::Error{path_ + ": write failed: " + std::strerror(errno)};
+    return navigation::Error{path_ + ": write failed: " + std::strerror(errno)};
   }
-  return core::Success{};
+  return navigation::Success{};
 }
 
 }  // namespace monorail::adapters

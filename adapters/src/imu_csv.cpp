@@ -14,8 +14,8 @@ constexpr std::array<const char*, kImuColumns> kImuColumnNames{
 constexpr double kMaxTime_s = 9.2e9;
 }  // namespace
 
-core::Result<ImuCsvReader> ImuCsvReader::open(const std::string& path) {
-  core::Result<LineReader> lines = LineReader::open(path);
+navigation::Result<ImuCsvReader> ImuCsvReader::open(const std::string& path) {
+  navigation::Result<LineReader> lines = LineReader::open(path);
   if (!lines) {
     return lines.error();
   }
@@ -26,22 +26,22 @@ core::Result<ImuCsvReader> ImuCsvReader::open(const std::string& path) {
       continue;
     }
     if (line != kImuCsvHeader) {
-      return core::Error{reader.where() + ": expected the header '" + kImuCsvHeader + "', got " +
-                         quoteField(line)};
+      return navigation::Error{reader.where() + ": expected the header '" + kImuCsvHeader +
+                               "', got " + quoteField(line)};
     }
     return reader;
   }
   if (!reader.lines_.readError().empty()) {
-    return core::Error{reader.lines_.readError()};
+    return navigation::Error{reader.lines_.readError()};
   }
-  return core::Error{path + ": empty file; expected the header '" + kImuCsvHeader + "'"};
+  return navigation::Error{path + ": empty file; expected the header '" + kImuCsvHeader + "'"};
 }
 
 std::string ImuCsvReader::where() const {
   return lines_.path() + ":" + std::to_string(lines_.lineNumber());
 }
 
-core::Result<std::optional<core::ImuSample>> ImuCsvReader::next() {
+navigation::Result<std::optional<navigation::ImuSample>> ImuCsvReader::next() {
   std::string_view line;
   while (lines_.next(line)) {
     if (isBlankOrComment(line)) {
@@ -54,21 +54,22 @@ core::Result<std::optional<core::ImuSample>> ImuCsvReader::next() {
     if (std::abs(values[0]) > kMaxTime_s) {
       std::string got;
       appendDouble(got, values[0]);
-      return core::Error{where() + ": column 1 (t): expected a time within +-9.2e9 s, got " + got};
+      return navigation::Error{where() + ": column 1 (t): expected a time within +-9.2e9 s, got " +
+                               got};
     }
-    core::ImuSample sample;
-    sample.t_ns = std::llround(values[0] * core::kNanosecondsPerSecond);
+    navigation::ImuSample sample;
+    sample.t_ns = std::llround(values[0] * navigation::kNanosecondsPerSecond);
     sample.dtheta_b = {values[1], values[2], values[3]};
     sample.dv_b = {values[4], values[5], values[6]};
-    return std::optional<core::ImuSample>(sample);
+    return std::optional<navigation::ImuSample>(sample);
   }
   if (!lines_.readError().empty()) {
-    return core::Error{lines_.readError()};
+    return navigation::Error{lines_.readError()};
   }
-  return std::optional<core::ImuSample>();
+  return std::optional<navigation::ImuSample>();
 }
 
-core::Result<ImuCsvWriter> ImuCsvWriter::create(const std::string& path) {
+navigation::Result<ImuCsvWriter> ImuCsvWriter::create(const std::string& path) {
   auto file = CsvFileWriter::create(path, kImuCsvHeader);
   if (!file) {
     return file.error();
@@ -76,7 +77,7 @@ core::Result<ImuCsvWriter> ImuCsvWriter::create(const std::string& path) {
   return ImuCsvWriter(std::move(file).value());
 }
 
-void ImuCsvWriter::write(const core::ImuSample& sample) {
+void ImuCsvWriter::write(const navigation::ImuSample& sample) {
   std::string& row = file_->row();
   appendSecondsFromNanoseconds(row, sample.t_ns);
   for (const Eigen::Vector3d* vector : {&sample.dtheta_b, &sample.dv_b}) {

@@ -9,10 +9,10 @@ namespace {
 constexpr std::size_t kChunkBytes = 1 << 20;
 }
 
-core::Result<LineReader> LineReader::open(const std::string& path) {
+navigation::Result<LineReader> LineReader::open(const std::string& path) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) {
-    return core::Error{path + ": cannot open for reading: " + std::strerror(errno)};
+    return navigation::Error{path + ": cannot open for reading: " + std::strerror(errno)};
   }
   return LineReader(path, file);
 }

@@ -16,7 +16,7 @@ void appendTimeAndAttitude(std::string& row, std::int64_t t_ns, const Eigen::Qua
 
 }  // namespace
 
-core::Result<NavCsvWriter> NavCsvWriter::create(const std::string& path, const char* header) {
+navigation::Result<NavCsvWriter> NavCsvWriter::create(const std::string& path, const char* header) {
   auto file = CsvFileWriter::create(path, header);
   if (!file) {
     return file.error();
@@ -24,15 +24,15 @@ core::Result<NavCsvWriter> NavCsvWriter::create(const std::string& path, const c
   return NavCsvWriter(std::move(file).value());
 }
 
-core::Result<NavCsvWriter> NavCsvWriter::createEarth(const std::string& path) {
+navigation::Result<NavCsvWriter> NavCsvWriter::createEarth(const std::string& path) {
   return create(path, kEarthNavCsvHeader);
 }
 
-core::Result<NavCsvWriter> NavCsvWriter::createInertial(const std::string& path) {
+navigation::Result<NavCsvWriter> NavCsvWriter::createInertial(const std::string& path) {
   return create(path, kInertialNavCsvHeader);
 }
 
-void NavCsvWriter::write(const core::EarthNavState& state) {
+void NavCsvWriter::write(const navigation::EarthNavState& state) {
   std::string& row = file_->row();
   appendTimeAndAttitude(row, state.t_ns, state.q_nb);
   appendFields(row,
@@ -41,7 +41,7 @@ void NavCsvWriter::write(const core::EarthNavState& state) {
   file_->endRow();
 }
 
-void NavCsvWriter::write(const core::InertialNavState& state) {
+void NavCsvWriter::write(const navigation::InertialNavState& state) {
   std::string& row = file_->row();
   appendTimeAndAttitude(row, state.t_ns, state.q_ib);
   appendFields(row, {state.v_i.x(), state.v_i.y(), state.v_i.z(), state.p_i.x(), state.p_i.y(),
@@ -49,8 +49,8 @@ void NavCsvWriter::write(const core::InertialNavState& state) {
   file_->endRow();
 }
 
-core::Result<NavCsvReader> NavCsvReader::open(const std::string& path) {
-  core::Result<LineReader> lines = LineReader::open(path);
+navigation::Result<NavCsvReader> NavCsvReader::open(const std::string& path) {
+  navigation::Result<LineReader> lines = LineReader::open(path);
   if (!lines) {
     return lines.error();
   }
@@ -69,19 +69,19 @@ core::Result<NavCsvReader> NavCsvReader::open(const std::string& path) {
     if (line == kTruthCsvHeader) {
       return NavCsvReader(std::move(reader), Frame::kEarth, true);
     }
-    return core::Error{path + ":" + std::to_string(reader.lineNumber()) +
-                       ": expected the header '" + kEarthNavCsvHeader + "', '" +
-                       kInertialNavCsvHeader + "' or '" + kTruthCsvHeader + "', got " +
-                       quoteField(line)};
+    return navigation::Error{path + ":" + std::to_string(reader.lineNumber()) +
+                             ": expected the header '" + kEarthNavCsvHeader + "', '" +
+                             kInertialNavCsvHeader + "' or '" + kTruthCsvHeader + "', got " +
+                             quoteField(line)};
   }
-  return core::Error{path + ": empty file; expected a navigation header"};
+  return navigation::Error{path + ": empty file; expected a navigation header"};
 }
 
 std::string NavCsvReader::where() const {
   return lines_.path() + ":" + std::to_string(lines_.lineNumber());
 }
 
-core::Result<std::optional<NavCsvReader::Row>> NavCsvReader::next() {
+navigation::Result<std::optional<NavCsvReader::Row>> NavCsvReader::next() {
   std::string_view line;
   while (lines_.next(line)) {
     if (isBlankOrComment(line)) {
@@ -102,14 +102,14 @@ core::Result<std::optional<NavCsvReader::Row>> NavCsvReader::next() {
                                         fields[4], fields[5], fields[6], fields[7],
                                         fields[8], fields[9], fields[10]};
     Row row;
-    row.t_ns = std::llround(values[0] * core::kNanosecondsPerSecond);
+    row.t_ns = std::llround(values[0] * navigation::kNanosecondsPerSecond);
     row.q_nb = Eigen::Quaterniond(values[1], values[2], values[3], values[4]);
     row.velocity = {values[5], values[6], values[7]};
     row.position = {values[8], values[9], values[10]};
     return std::optional<Row>(row);
   }
   if (!lines_.readError().empty()) {
-    return core::Error{lines_.readError()};
+    return navigation::Error{lines_.readError()};
   }
   return std::optional<Row>();
 }

@@ -12,50 +12,50 @@ constexpr std::size_t kRfidColumns = 5;
 constexpr double kMaxTime_s = 9.2e9;  ///< int64 nanoseconds
 constexpr double kMaxId = 1e9;
 
-core::Result<double> number(std::string_view field, int column, const char* name,
-                            const std::string& where) {
+navigation::Result<double> number(std::string_view field, int column, const char* name,
+                                  const std::string& where) {
   const auto value = parseFiniteDouble(field);
   if (!value) {
-    return core::Error{where + ": column " + std::to_string(column) + " (" + name +
-                       "): expected a finite number, got " + quoteField(field)};
+    return navigation::Error{where + ": column " + std::to_string(column) + " (" + name +
+                             "): expected a finite number, got " + quoteField(field)};
   }
   return *value;
 }
 
-core::Result<int> identifier(std::string_view field, int column, const char* name,
-                             const std::string& where) {
+navigation::Result<int> identifier(std::string_view field, int column, const char* name,
+                                   const std::string& where) {
   const auto value = number(field, column, name, where);
   if (!value) return value.error();
   if (value.value() != std::floor(value.value()) || value.value() < 0.0 || value.value() > kMaxId) {
-    return core::Error{where + ": column " + std::to_string(column) + " (" + name +
-                       "): expected a whole number in [0, 1e9], got " + quoteField(field)};
+    return navigation::Error{where + ": column " + std::to_string(column) + " (" + name +
+                             "): expected a whole number in [0, 1e9], got " + quoteField(field)};
   }
   return static_cast<int>(value.value());
 }
 }  // namespace
 
-core::Result<RfidCsvReader> RfidCsvReader::open(const std::string& path) {
-  core::Result<LineReader> lines = LineReader::open(path);
+navigation::Result<RfidCsvReader> RfidCsvReader::open(const std::string& path) {
+  navigation::Result<LineReader> lines = LineReader::open(path);
   if (!lines) return lines.error();
   RfidCsvReader reader(std::move(lines).value());
   std::string_view line;
   while (reader.lines_.next(line)) {
     if (isBlankOrComment(line)) continue;
     if (line != kRfidCsvHeader) {
-      return core::Error{reader.where() + ": expected the header '" + kRfidCsvHeader + "', got " +
-                         quoteField(line)};
+      return navigation::Error{reader.where() + ": expected the header '" + kRfidCsvHeader +
+                               "', got " + quoteField(line)};
     }
     return reader;
   }
-  if (!reader.lines_.readError().empty()) return core::Error{reader.lines_.readError()};
-  return core::Error{path + ": empty file; expected the header '" + kRfidCsvHeader + "'"};
+  if (!reader.lines_.readError().empty()) return navigation::Error{reader.lines_.readError()};
+  return navigation::Error{path + ": empty file; expected the header '" + kRfidCsvHeader + "'"};
 }
 
 std::string RfidCsvReader::where() const {
   return lines_.path() + ":" + std::to_string(lines_.lineNumber());
 }
 
-core::Result<std::optional<core::RfidRead>> RfidCsvReader::next() {
+navigation::Result<std::optional<navigation::RfidRead>> RfidCsvReader::next() {
   std::string_view line;
   while (lines_.next(line)) {
     if (isBlankOrComment(line)) continue;
@@ -63,38 +63,40 @@ core::Result<std::optional<core::RfidRead>> RfidCsvReader::next() {
     std::array<std::string_view, kRfidColumns> fields;
     const std::size_t count = splitFields(line, fields);
     if (count != kRfidColumns) {
-      return core::Error{at + ": expected 5 comma-separated fields (" + kRfidCsvHeader + "), got " +
-                         std::to_string(count)};
+      return navigation::Error{at + ": expected 5 comma-separated fields (" + kRfidCsvHeader +
+                               "), got " + std::to_string(count)};
     }
     const auto t = number(fields[0], 1, "t", at);
     if (!t) return t.error();
     if (std::abs(t.value()) > kMaxTime_s) {
-      return core::Error{at + ": column 1 (t): expected a time within +-9.2e9 s, got " +
-                         quoteField(fields[0])};
+      return navigation::Error{at + ": column 1 (t): expected a time within +-9.2e9 s, got " +
+                               quoteField(fields[0])};
     }
     const auto reader_id = identifier(fields[1], 2, "reader_id", at);
     if (!reader_id) return reader_id.error();
     if (!isEpc(fields[2])) {
-      return core::Error{at +
-                         ": column 3 (epc): expected hexadecimal digits in whole 16-bit words, "
-                         "got " +
-                         quoteField(fields[2])};
+      return navigation::Error{
+          at +
+          ": column 3 (epc): expected hexadecimal digits in whole 16-bit words, "
+          "got " +
+          quoteField(fields[2])};
     }
     const auto antenna = identifier(fields[3], 4, "antenna", at);
     if (!antenna) return antenna.error();
     const auto rssi = number(fields[4], 5, "rssi_dbm", at);
     if (!rssi) return rssi.error();
-    core::RfidRead read{std::llround(t.value() * 1e9), reader_id.value(), std::string(fields[2]),
-                        antenna.value(), rssi.value()};
+    navigation::RfidRead read{std::llround(t.value() * 1e9), reader_id.value(),
+                              std::string(fields[2]), antenna.value(), rssi.value()};
     if (last_t_ns_ && read.t_ns < *last_t_ns_) {
-      return core::Error{at + ": column 1 (t): time goes backwards, " + std::string(fields[0]) +
-                         " s after a read at " + std::to_string(*last_t_ns_ * 1e-9) + " s"};
+      return navigation::Error{at + ": column 1 (t): time goes backwards, " +
+                               std::string(fields[0]) + " s after a read at " +
+                               std::to_string(*last_t_ns_ * 1e-9) + " s"};
     }
     last_t_ns_ = read.t_ns;
-    return std::optional<core::RfidRead>(std::move(read));
+    return std::optional<navigation::RfidRead>(std::move(read));
   }
-  if (!lines_.readError().empty()) return core::Error{lines_.readError()};
-  return std::optional<core::RfidRead>();
+  if (!lines_.readError().empty()) return navigation::Error{lines_.readError()};
+  return std::optional<navigation::RfidRead>();
 }
 
 }  // namespace monorail::adapters

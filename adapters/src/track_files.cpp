@@ -16,8 +16,8 @@ namespace {
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 /// Opens a CSV file and checks its header against the accepted ones; returns which matched.
-core::Result<std::size_t> openWithHeader(LineReader& lines,
-                                         std::initializer_list<const char*> headers) {
+navigation::Result<std::size_t> openWithHeader(LineReader& lines,
+                                               std::initializer_list<const char*> headers) {
   std::string_view line;
   while (lines.next(line)) {
     if (isBlankOrComment(line)) continue;
@@ -26,38 +26,42 @@ core::Result<std::size_t> openWithHeader(LineReader& lines,
       if (line == header) return index;
       ++index;
     }
-    return core::Error{lines.path() + ":" + std::to_string(lines.lineNumber()) +
-                       ": expected the header '" + *headers.begin() + "', got " + quoteField(line)};
+    return navigation::Error{lines.path() + ":" + std::to_string(lines.lineNumber()) +
+                             ": expected the header '" + *headers.begin() + "', got " +
+                             quoteField(line)};
   }
-  return core::Error{lines.path() + ": empty file; expected the header '" + *headers.begin() + "'"};
+  return navigation::Error{lines.path() + ": empty file; expected the header '" + *headers.begin() +
+                           "'"};
 }
 
 /// "vertex 12: ..." or "tag 3 (...): ..." from the track map becomes "file:line: ...".
-core::Error located(const core::Error& error, const std::string& track_path,
-                    const std::vector<std::size_t>& vertex_lines, const std::string& tags_path,
-                    const std::vector<std::size_t>& tag_lines) {
+navigation::Error located(const navigation::Error& error, const std::string& track_path,
+                          const std::vector<std::size_t>& vertex_lines,
+                          const std::string& tags_path, const std::vector<std::size_t>& tag_lines) {
   const std::string& message = error.message;
-  const auto record = [&](const char* prefix, const std::string& path,
-                          const std::vector<std::size_t>& lines) -> std::optional<core::Error> {
+  const auto record =
+      [&](const char* prefix, const std::string& path,
+          const std::vector<std::size_t>& lines) -> std::optional<navigation::Error> {
     const std::string p(prefix);
     if (message.rfind(p, 0) != 0) return std::nullopt;
     const std::size_t index = std::stoul(message.substr(p.size()));
-    return core::Error{path + ":" + std::to_string(lines.at(index)) + ": " + message};
+    return navigation::Error{path + ":" + std::to_string(lines.at(index)) + ": " + message};
   };
   if (auto e = record("vertex ", track_path, vertex_lines)) return *e;
   if (auto e = record("tag ", tags_path, tag_lines)) return *e;
-  return core::Error{track_path + ": " + message};
+  return navigation::Error{track_path + ": " + message};
 }
 
 }  // namespace
 
-core::Result<core::TrackMap> loadTrackMap(const std::string& track_path,
-                                          const std::string& tags_path, double default_sigma_m) {
+navigation::Result<navigation::TrackMap> loadTrackMap(const std::string& track_path,
+                                                      const std::string& tags_path,
+                                                      double default_sigma_m) {
   auto track = LineReader::open(track_path);
   if (!track) return track.error();
   if (auto header = openWithHeader(track.value(), {kTrackCsvHeader}); !header)
     return header.error();
-  std::vector<core::TrackVertex> vertices;
+  std::vector<navigation::TrackVertex> vertices;
   std::vector<std::size_t> vertex_lines;
   constexpr std::array<const char*, 4> kTrackColumns{"chainage_m", "lat_deg", "lon_deg", "h_m"};
   std::string_view line;
@@ -68,18 +72,18 @@ core::Result<core::TrackMap> loadTrackMap(const std::string& track_path,
     if (auto parsed = parseNumericRecord(line, values, kTrackColumns, where); !parsed) {
       return parsed.error();
     }
-    vertices.push_back(
-        {values[0], core::Geodetic{values[1] * kRadPerDeg, values[2] * kRadPerDeg, values[3]}});
+    vertices.push_back({values[0], navigation::Geodetic{values[1] * kRadPerDeg,
+                                                        values[2] * kRadPerDeg, values[3]}});
     vertex_lines.push_back(track.value().lineNumber());
   }
-  if (!track.value().readError().empty()) return core::Error{track.value().readError()};
+  if (!track.value().readError().empty()) return navigation::Error{track.value().readError()};
 
   auto tags_file = LineReader::open(tags_path);
   if (!tags_file) return tags_file.error();
   auto header = openWithHeader(tags_file.value(), {kTagsCsvHeader, kTagsWithSigmaCsvHeader});
   if (!header) return header.error();
   const std::size_t columns = header.value() == 0 ? 2 : 3;
-  std::vector<core::SurveyedTag> tags;
+  std::vector<navigation::SurveyedTag> tags;
   std::vector<std::size_t> tag_lines;
   while (tags_file.value().next(line)) {
     if (isBlankOrComment(line)) continue;
@@ -87,48 +91,49 @@ core::Result<core::TrackMap> loadTrackMap(const std::string& track_path,
     std::array<std::string_view, 3> fields;
     const std::size_t count = splitFields(line, fields);
     if (count != columns) {
-      return core::Error{where + ": expected " + std::to_string(columns) +
-                         " comma-separated fields, got " + std::to_string(count)};
+      return navigation::Error{where + ": expected " + std::to_string(columns) +
+                               " comma-separated fields, got " + std::to_string(count)};
     }
     if (!isEpc(fields[0])) {
-      return core::Error{where +
-                         ": column 1 (epc): expected hexadecimal digits in whole 16-bit "
-                         "words, got " +
-                         quoteField(fields[0])};
+      return navigation::Error{where +
+                               ": column 1 (epc): expected hexadecimal digits in whole 16-bit "
+                               "words, got " +
+                               quoteField(fields[0])};
     }
-    core::SurveyedTag tag{std::string(fields[0]), 0.0, default_sigma_m};
+    navigation::SurveyedTag tag{std::string(fields[0]), 0.0, default_sigma_m};
     const auto chainage = parseFiniteDouble(fields[1]);
     if (!chainage) {
-      return core::Error{where + ": column 2 (chainage_m): expected a finite number, got " +
-                         quoteField(fields[1])};
+      return navigation::Error{where + ": column 2 (chainage_m): expected a finite number, got " +
+                               quoteField(fields[1])};
     }
     tag.chainage_m = *chainage;
     if (columns == 3) {
       const auto sigma = parseFiniteDouble(fields[2]);
       if (!sigma) {
-        return core::Error{where + ": column 3 (sigma_m): expected a finite number, got " +
-                           quoteField(fields[2])};
+        return navigation::Error{where + ": column 3 (sigma_m): expected a finite number, got " +
+                                 quoteField(fields[2])};
       }
       tag.sigma_m = *sigma;
     }
     tags.push_back(tag);
     tag_lines.push_back(tags_file.value().lineNumber());
   }
-  if (!tags_file.value().readError().empty()) return core::Error{tags_file.value().readError()};
+  if (!tags_file.value().readError().empty())
+    return navigation::Error{tags_file.value().readError()};
 
-  auto map = core::TrackMap::build(std::move(vertices), std::move(tags));
+  auto map = navigation::TrackMap::build(std::move(vertices), std::move(tags));
   if (!map) return located(map.error(), track_path, vertex_lines, tags_path, tag_lines);
   return map;
 }
 
-core::Result<core::Success> writeTrackMap(const std::string& track_path,
-                                          const std::string& tags_path,
-                                          const std::vector<core::TrackVertex>& vertices,
-                                          const std::vector<core::SurveyedTag>& tags) {
+navigation::Result<navigation::Success> writeTrackMap(
+    const std::string& track_path, const std::string& tags_path,
+    const std::vector<navigation::TrackVertex>& vertices,
+    const std::vector<navigation::SurveyedTag>& tags) {
   constexpr double kDegPerRad = 180.0 / std::numbers::pi;
   auto track = CsvFileWriter::create(track_path, kTrackCsvHeader);
   if (!track) return track.error();
-  for (const core::TrackVertex& vertex : vertices) {
+  for (const navigation::TrackVertex& vertex : vertices) {
     std::string& row = track.value()->row();
     appendDouble(row, vertex.chainage_m);
     appendFields(row, {vertex.position.lat_rad * kDegPerRad, vertex.position.lon_rad * kDegPerRad,
@@ -138,7 +143,7 @@ core::Result<core::Success> writeTrackMap(const std::string& track_path,
   if (auto closed = track.value()->close(); !closed) return closed;
   auto tag_file = CsvFileWriter::create(tags_path, kTagsWithSigmaCsvHeader);
   if (!tag_file) return tag_file.error();
-  for (const core::SurveyedTag& tag : tags) {
+  for (const navigation::SurveyedTag& tag : tags) {
     std::string& row = tag_file.value()->row();
     row += tag.epc;
     appendFields(row, {tag.chainage_m, tag.sigma_m});

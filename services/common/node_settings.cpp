@@ -2,7 +2,8 @@
 
 namespace monorail::service {
 
-core::Result<SinsSettings> readSinsSettings(const Config& config, const std::string& crane_id) {
+navigation::Result<SinsSettings> readSinsSettings(const Config& config,
+                                                  const std::string& crane_id) {
   SinsSettings settings;
   auto navigation = readNavigationSettings(config);
   if (!navigation) return navigation.error();
@@ -16,8 +17,8 @@ core::Result<SinsSettings> readSinsSettings(const Config& config, const std::str
   return settings;
 }
 
-core::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
-                                                           const std::string& crane_id) {
+navigation::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
+                                                                 const std::string& crane_id) {
   auto navigation = readNavigationSettings(config);
   if (!navigation) return navigation.error();
   nodes::FusionNodeSettings settings{crane_id, navigation.value().navigator};
@@ -27,16 +28,16 @@ core::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
   return settings;
 }
 
-core::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
-                                                  const std::string& crane_id) {
+navigation::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
+                                                        const std::string& crane_id) {
   Section s = config.section("advisor");
   AdvisorSettings settings;
   settings.node.crane_id = crane_id;
-  core::StopAdvisorConfig& c = settings.node.advisor;
+  navigation::StopAdvisorConfig& c = settings.node.advisor;
   c.cruise_speed_mps = s.number("cruise_speed_mps", c.cruise_speed_mps, 0.01, 10);
   c.creep_speed_mps = s.number("creep_speed_mps", c.creep_speed_mps, 0.01, 1);
   // Crane control's answer to a speed command, as commissioned (the advisor predicts with it).
-  core::DriverModelConfig& crane = c.crane;
+  navigation::DriverModelConfig& crane = c.crane;
   crane.reaction_delay_s = s.number("reaction_delay_s", crane.reaction_delay_s, 0, 10);
   crane.response_time_s = s.number("response_time_s", crane.response_time_s, 0.05, 30);
   crane.max_deceleration_mps2 =
@@ -46,8 +47,8 @@ core::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
   settings.pose_timeout_s = s.number("pose_timeout_s", settings.pose_timeout_s, 0.05, 10);
   settings.node.rate_hz = s.number("rate_hz", settings.node.rate_hz, 1, 1000);
   if (auto done = s.finish(); !done) return done.error();
-  if (auto valid = core::validate(c); !valid) {
-    return core::Error{"advisor." + valid.error().message};
+  if (auto valid = navigation::validate(c); !valid) {
+    return navigation::Error{"advisor." + valid.error().message};
   }
   return settings;
 }

@@ -18,12 +18,13 @@ struct AdvisorSettings {
 };
 
 /// [navigation] and [sins].
-core::Result<SinsSettings> readSinsSettings(const Config& config, const std::string& crane_id);
-/// [navigation] and [fusion].
-core::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
-                                                           const std::string& crane_id);
-/// [advisor].
-core::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
+navigation::Result<SinsSettings> readSinsSettings(const Config& config,
                                                   const std::string& crane_id);
+/// [navigation] and [fusion].
+navigation::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
+                                                                 const std::string& crane_id);
+/// [advisor].
+navigation::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
+                                                        const std::string& crane_id);
 
 }  // namespace monorail::service

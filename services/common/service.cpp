@@ -70,19 +70,19 @@ std::string Section::text(const std::string& key, const std::string& fallback) {
   return **value;
 }
 
-core::Result<core::Success> Section::finish() const {
-  if (error_) return core::Error{*error_};
+navigation::Result<navigation::Success> Section::finish() const {
+  if (error_) return navigation::Error{*error_};
   if (const toml::table* table = document_->section(name_)) {
     for (const auto& [key, value] : *table) {
       if (known_.count(std::string(key.str())) == 0) {
-        return core::Error{name_ + "." + std::string(key.str()) + ": unknown key"};
+        return navigation::Error{name_ + "." + std::string(key.str()) + ": unknown key"};
       }
     }
   }
-  return core::Success{};
+  return navigation::Success{};
 }
 
-core::Result<Config> Config::load(const std::string& path) {
+navigation::Result<Config> Config::load(const std::string& path) {
   try {
     Config config;
     config.path_ = path;
@@ -92,7 +92,7 @@ core::Result<Config> Config::load(const std::string& path) {
     std::ostringstream where;
     where << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
           << e.description();
-    return core::Error{where.str()};
+    return navigation::Error{where.str()};
   }
 }
 
@@ -111,7 +111,7 @@ std::string Config::text() const {
   return out.str();
 }
 
-core::Result<ServiceSettings> readServiceSettings(const Config& config) {
+navigation::Result<ServiceSettings> readServiceSettings(const Config& config) {
   Section section = config.section("service");
   ServiceSettings settings;
   settings.crane_id = section.text("crane_id", "");
@@ -121,7 +121,7 @@ core::Result<ServiceSettings> readServiceSettings(const Config& config) {
   if (auto done = section.finish(); !done) return done.error();
   if (spdlog::level::from_str(settings.log_level) == spdlog::level::off &&
       settings.log_level != "off") {
-    return core::Error{"service.log_level: expected trace, debug, info, warn, error or off"};
+    return navigation::Error{"service.log_level: expected trace, debug, info, warn, error or off"};
   }
   if (!settings.dds_config.empty() && settings.dds_config.find('<') == std::string::npos &&
       settings.dds_config.rfind("file://", 0) != 0) {
@@ -130,12 +130,12 @@ core::Result<ServiceSettings> readServiceSettings(const Config& config) {
   return settings;
 }
 
-core::Result<NavigationSettings> readNavigationSettings(const Config& config) {
+navigation::Result<NavigationSettings> readNavigationSettings(const Config& config) {
   Section s = config.section("navigation");
   NavigationSettings settings;
   settings.track_csv = config.resolve(s.text("track_csv", ""));
   settings.tags_csv = config.resolve(s.text("tags_csv", ""));
-  core::TrackNavigatorConfig& n = settings.navigator;
+  navigation::TrackNavigatorConfig& n = settings.navigator;
   n.init_chainage_m = s.number("init_chainage_m", n.init_chainage_m, -1e6, 1e6);
   n.init_chainage_sigma_m = s.number("init_chainage_sigma_m", n.init_chainage_sigma_m, 0, 100);
   n.align_s = s.number("align_s", n.align_s, 0, 3600);
@@ -147,16 +147,16 @@ core::Result<NavigationSettings> readNavigationSettings(const Config& config) {
   n.pass.read_zone_m = s.number("read_zone_m", n.pass.read_zone_m, 0.05, 20);
   if (auto done = s.finish(); !done) return done.error();
   if (compensation != "interpolated" && compensation != "paper") {
-    return core::Error{"navigation.compensation: expected interpolated or paper"};
+    return navigation::Error{"navigation.compensation: expected interpolated or paper"};
   }
   n.compensation = compensation == "paper"
-                       ? core::TrackNavigatorConfig::Compensation::kPaper
-                       : core::TrackNavigatorConfig::Compensation::kInterpolated;
+                       ? navigation::TrackNavigatorConfig::Compensation::kPaper
+                       : navigation::TrackNavigatorConfig::Compensation::kInterpolated;
   if (settings.track_csv.empty() || settings.tags_csv.empty()) {
-    return core::Error{"navigation.track_csv and navigation.tags_csv are required"};
+    return navigation::Error{"navigation.track_csv and navigation.tags_csv are required"};
   }
-  if (auto valid = core::validate(n); !valid) {
-    return core::Error{"navigation." + valid.error().message};
+  if (auto valid = navigation::validate(n); !valid) {
+    return navigation::Error{"navigation." + valid.error().message};
   }
   return settings;
 }

@@ -18,8 +18,8 @@
 #include "monorail/adapters/dds/endpoints.hpp"
 #include "monorail/adapters/dds/listener.hpp"
 #include "monorail/adapters/dds/waitset.hpp"
-#include "monorail/core/result.hpp"
-#include "monorail/core/track_navigator_config.hpp"
+#include "monorail/navigation/result.hpp"
+#include "monorail/navigation/track_navigator_config.hpp"
 
 namespace monorail::service {
 
@@ -36,7 +36,7 @@ class Section {
                        std::int64_t max);
   std::string text(const std::string& key, const std::string& fallback);
   /// The first problem: a wrong type, a value out of range or a key not known.
-  core::Result<core::Success> finish() const;
+  navigation::Result<navigation::Success> finish() const;
 
  private:
   /// The key's value: nullopt when the key is absent, an empty inner value when it has
@@ -51,7 +51,7 @@ class Section {
 
 class Config {
  public:
-  static core::Result<Config> load(const std::string& path);
+  static navigation::Result<Config> load(const std::string& path);
   Section section(const std::string& name) const;
   /// A path in the file, relative to the file's folder.
   std::string resolve(const std::string& path) const;
@@ -68,15 +68,15 @@ struct ServiceSettings {
   std::string dds_config;  ///< URI or file; empty: CYCLONEDDS_URI
   std::string log_level = "info";
 };
-core::Result<ServiceSettings> readServiceSettings(const Config& config);
+navigation::Result<ServiceSettings> readServiceSettings(const Config& config);
 
 /// The [navigation] section: the map files, the stand and the navigation's settings.
 struct NavigationSettings {
   std::string track_csv;
   std::string tags_csv;
-  core::TrackNavigatorConfig navigator;
+  navigation::TrackNavigatorConfig navigator;
 };
-core::Result<NavigationSettings> readNavigationSettings(const Config& config);
+navigation::Result<NavigationSettings> readNavigationSettings(const Config& config);
 
 /// Counters and state reported on ServiceStatus.
 class Status : public nodes::Report {

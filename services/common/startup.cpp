@@ -83,7 +83,7 @@ std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::st
   return std::nullopt;
 }
 
-core::Result<core::TrackMap> loadMap(const NavigationSettings& navigation) {
+navigation::Result<navigation::TrackMap> loadMap(const NavigationSettings& navigation) {
   return adapters::loadTrackMap(navigation.track_csv, navigation.tags_csv);
 }
 

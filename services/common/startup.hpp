@@ -71,6 +71,6 @@ std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::st
                              const BusOptions& options);
 
 /// The surveyed track of [navigation].
-core::Result<core::TrackMap> loadMap(const NavigationSettings& navigation);
+navigation::Result<navigation::TrackMap> loadMap(const NavigationSettings& navigation);
 
 }  // namespace monorail::service

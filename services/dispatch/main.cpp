@@ -27,34 +27,36 @@ class StopWatch {
         unconfirmed_s_(unconfirmed_s),
         every_s_(every_s) {}
 
-  void onAdvisory(const core::StopAdvisory& advisory) {
+  void onAdvisory(const navigation::StopAdvisory& advisory) {
     if (advisory.target_id != target_id_) return;
-    const bool due =
-        every_s_ > 0.0 && core::secondsFromNanoseconds(advisory.t_ns - printed_ns_) >= every_s_;
+    const bool due = every_s_ > 0.0 &&
+                     navigation::secondsFromNanoseconds(advisory.t_ns - printed_ns_) >= every_s_;
     if (advisory.phase != phase_ || due) print(advisory);
     phase_ = advisory.phase;
     const bool final =
-        advisory.advised_speed_mps == 0.0 &&
-        (advisory.phase == core::StopPhase::kHeld ||
-         advisory.phase == core::StopPhase::kOvershoot || advisory.phase == core::StopPhase::kStop);
+        advisory.advised_speed_mps == 0.0 && (advisory.phase == navigation::StopPhase::kHeld ||
+                                              advisory.phase == navigation::StopPhase::kOvershoot ||
+                                              advisory.phase == navigation::StopPhase::kStop);
     // A phase counts only when it has lasted: the advisor still corrects a stop short of the
     // target once the crane stands.
     if (!final || advisory.phase != final_phase_) final_since_ns_ = advisory.t_ns;
-    final_phase_ = final ? advisory.phase : core::StopPhase::kIdle;
-    const double needed_s = advisory.phase == core::StopPhase::kStop ? unconfirmed_s_ : settle_s_;
-    over_ = final && core::secondsFromNanoseconds(advisory.t_ns - final_since_ns_) >= needed_s;
+    final_phase_ = final ? advisory.phase : navigation::StopPhase::kIdle;
+    const double needed_s =
+        advisory.phase == navigation::StopPhase::kStop ? unconfirmed_s_ : settle_s_;
+    over_ =
+        final && navigation::secondsFromNanoseconds(advisory.t_ns - final_since_ns_) >= needed_s;
   }
   bool over() const { return over_; }
-  bool held() const { return over_ && phase_ == core::StopPhase::kHeld; }
-  core::StopPhase phase() const { return phase_; }
+  bool held() const { return over_ && phase_ == navigation::StopPhase::kHeld; }
+  navigation::StopPhase phase() const { return phase_; }
 
  private:
-  void print(const core::StopAdvisory& a) {
+  void print(const navigation::StopAdvisory& a) {
     printed_ns_ = a.t_ns;
     std::printf("%s t %.2f s: %-9s %9.3f m to go, advised %5.2f m/s, confidence %.3f%s\n",
-                crane_id_.c_str(), core::secondsFromNanoseconds(a.t_ns), core::toString(a.phase),
-                a.distance_to_go_m, a.advised_speed_mps, a.confidence,
-                a.in_tolerance ? ", in tolerance" : "");
+                crane_id_.c_str(), navigation::secondsFromNanoseconds(a.t_ns),
+                navigation::toString(a.phase), a.distance_to_go_m, a.advised_speed_mps,
+                a.confidence, a.in_tolerance ? ", in tolerance" : "");
     std::fflush(stdout);
   }
 
@@ -64,8 +66,8 @@ class StopWatch {
   double unconfirmed_s_;
   double every_s_;
   std::int64_t printed_ns_ = 0;
-  core::StopPhase phase_ = core::StopPhase::kIdle;
-  core::StopPhase final_phase_ = core::StopPhase::kIdle;
+  navigation::StopPhase phase_ = navigation::StopPhase::kIdle;
+  navigation::StopPhase final_phase_ = navigation::StopPhase::kIdle;
   std::int64_t final_since_ns_ = 0;
   bool over_ = false;
 };
@@ -86,7 +88,7 @@ int cancel(dds::Writer<monorail_StopTarget>& targets, const monorail_StopTarget&
 int main(int argc, char** argv) {
   using namespace monorail;
   service::Startup startup("monorail-dispatch", "send a crane to a stop and watch it get there");
-  core::StopTarget target{"stop-1", 0.0, 0.1};
+  navigation::StopTarget target{"stop-1", 0.0, 0.1};
   double seconds = 600.0;
   double settle_s = 5.0;
   double unconfirmed_s = 30.0;
@@ -142,7 +144,8 @@ int main(int argc, char** argv) {
     }
     if (counts.deadlines_missed > 0)
       spdlog::warn("{} advisory deadlines missed", counts.deadlines_missed);
-    spdlog::info("stop {}: {}", watch.over() ? "over" : "given up", core::toString(watch.phase()));
+    spdlog::info("stop {}: {}", watch.over() ? "over" : "given up",
+                 navigation::toString(watch.phase()));
     held = watch.held();
     static_cast<void>(cancel(targets, sample));
   });

@@ -52,11 +52,11 @@ class Acquisition {
       bad_in_a_row = 0;
       if (!sample.value()) break;  // the end of the file
       ++status_.samples_in;
-      const core::ImuSample& s = *sample.value();
+      const navigation::ImuSample& s = *sample.value();
       if (!first_ns) first_ns = s.t_ns;
       batch_.push_back(s);
       if (static_cast<int>(batch_.size()) < options_.batch) continue;
-      const double due_s = core::secondsFromNanoseconds(s.t_ns - *first_ns) / options_.rate;
+      const double due_s = navigation::secondsFromNanoseconds(s.t_ns - *first_ns) / options_.rate;
       std::this_thread::sleep_until(start + std::chrono::duration<double>(due_s));
       publish();
       status_.beat();
@@ -98,7 +98,7 @@ class Acquisition {
   dds::Topic<monorail_ImuBatch> topic_;
   dds::Writer<monorail_ImuBatch> writer_;
   service::Status status_;
-  std::vector<core::ImuSample> batch_;
+  std::vector<navigation::ImuSample> batch_;
   std::vector<monorail_ImuIncrement> storage_;
   std::uint64_t sequence_ = 0;
 };

@@ -8,7 +8,7 @@
 
 namespace monorail::nodes {
 
-AdvisorNode::AdvisorNode(const AdvisorNodeSettings& settings, const core::TrackMap& map,
+AdvisorNode::AdvisorNode(const AdvisorNodeSettings& settings, const navigation::TrackMap& map,
                          Report& report, Publish publish)
     : crane_id_(settings.crane_id),
       advisor_(map, settings.advisor),
@@ -45,9 +45,9 @@ bool AdvisorNode::onPose(const monorail_FusedPose& pose) {
     return false;
   }
   last_pose_ns_ = state.value().t_ns;
-  if (state.value().status == core::NavigationStatus::kAligning) return true;
+  if (state.value().status == navigation::NavigationStatus::kAligning) return true;
   last_input_ns_ = pose.input_t_ns;
-  const core::StopAdvisory advisory = advisor_.advise(state.value());
+  const navigation::StopAdvisory advisory = advisor_.advise(state.value());
   if (advisory.phase != last_phase_ || advisory.in_tolerance != last_claim_ ||
       advisory.t_ns - last_published_ns_ >= period_ns_ || without_pose_) {
     publish(advisory);
@@ -73,11 +73,11 @@ void AdvisorNode::onPoseTimeout() {
   publish(advisor_.withoutPose(last_pose_ns_));
 }
 
-void AdvisorNode::publish(const core::StopAdvisory& advisory) {
-  if (advisory.phase != core::StopPhase::kNoPose) without_pose_ = false;
+void AdvisorNode::publish(const navigation::StopAdvisory& advisory) {
+  if (advisory.phase != navigation::StopPhase::kNoPose) without_pose_ = false;
   if (advisory.phase != last_phase_) {
     spdlog::info("{}: {:.3f} m to go, advised {:.2f} m/s, confidence {:.3f}",
-                 core::toString(advisory.phase), advisory.distance_to_go_m,
+                 navigation::toString(advisory.phase), advisory.distance_to_go_m,
                  advisory.advised_speed_mps, advisory.confidence);
     last_phase_ = advisory.phase;
   }

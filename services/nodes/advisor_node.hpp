@@ -9,21 +9,21 @@
 #include <string>
 
 #include "monorail.h"
-#include "monorail/core/stop_advisor.hpp"
+#include "monorail/navigation/stop_advisor.hpp"
 #include "report.hpp"
 
 namespace monorail::nodes {
 
 struct AdvisorNodeSettings {
   std::string crane_id;
-  core::StopAdvisorConfig advisor;
+  navigation::StopAdvisorConfig advisor;
   double rate_hz = 50.0;  ///< advisories per second of sensor time, 1/s
 };
 
 class AdvisorNode {
  public:
   using Publish = std::function<void(const monorail_StopAdvisory&)>;
-  AdvisorNode(const AdvisorNodeSettings& settings, const core::TrackMap& map, Report& report,
+  AdvisorNode(const AdvisorNodeSettings& settings, const navigation::TrackMap& map, Report& report,
               Publish publish);
   /// A target, or (alive false) the end of one: disposed or its writer gone.
   void onTarget(const monorail_StopTarget& target, bool valid_data, bool alive);
@@ -33,11 +33,11 @@ class AdvisorNode {
   void onPoseTimeout();
 
  private:
-  void publish(const core::StopAdvisory& advisory);
+  void publish(const navigation::StopAdvisory& advisory);
   void countPosesLost(const monorail_FusedPose& pose);
 
   std::string crane_id_;
-  core::StopAdvisor advisor_;
+  navigation::StopAdvisor advisor_;
   std::int64_t period_ns_;
   Report& report_;
   Publish publish_;
@@ -46,7 +46,7 @@ class AdvisorNode {
   std::uint64_t pose_run_id_ = 0, pose_sequence_ = 0;  ///< of the last pose
   std::int64_t last_input_ns_ = 0;  ///< of the last pose: the advisory reflects it
   bool without_pose_ = true;        ///< at the start, as after an outage: the first is sent
-  core::StopPhase last_phase_ = core::StopPhase::kIdle;
+  navigation::StopPhase last_phase_ = navigation::StopPhase::kIdle;
   bool last_claim_ = false;
   std::int64_t last_published_ns_ = 0;
 };

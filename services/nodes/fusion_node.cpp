@@ -8,7 +8,7 @@
 
 namespace monorail::nodes {
 
-FusionNode::FusionNode(const FusionNodeSettings& settings, const core::TrackMap& map,
+FusionNode::FusionNode(const FusionNodeSettings& settings, const navigation::TrackMap& map,
                        Report& report, FusionOutputs outputs)
     : settings_(settings),
       fusion_(map, settings.navigator),
@@ -49,8 +49,9 @@ void FusionNode::onState(const monorail_NavState& state) {
   publishFixes();
 }
 
-void FusionNode::start(const monorail_NavState& state, const core::AlignmentResult& alignment) {
-  const core::TrackNavigatorConfig& config = settings_.navigator;
+void FusionNode::start(const monorail_NavState& state,
+                       const navigation::AlignmentResult& alignment) {
+  const navigation::TrackNavigatorConfig& config = settings_.navigator;
   // The first alignment stands where the configuration says; a later one (the SINS started
   // again) where the last solution was, widened by how far the crane may have moved unseen in
   // between: braking to a stand from cruise takes it some metres on.
@@ -67,7 +68,7 @@ void FusionNode::start(const monorail_NavState& state, const core::AlignmentResu
   publishPose(state);
 }
 
-void FusionNode::send(const core::NavigationCorrection& correction) {
+void FusionNode::send(const navigation::NavigationCorrection& correction) {
   monorail_NavCorrection sample;
   dds::toDds(settings_.crane_id, run_id_, sequence_, correction, sample);
   outputs_.correction(sample);
@@ -81,7 +82,7 @@ void FusionNode::publishPose(const monorail_NavState& state) {
 }
 
 void FusionNode::publishFixes() {
-  for (const core::FixRecord& record : fusion_.takeFixRecords()) {
+  for (const navigation::FixRecord& record : fusion_.takeFixRecords()) {
     monorail_RailFix fix;
     dds::toDds(settings_.crane_id, record, fix);
     spdlog::info("tag {}: innovation {:+.3f} m, NIS {:.2f}, {}", record.fix.epc,
@@ -89,11 +90,11 @@ void FusionNode::publishFixes() {
                  record.record.accepted ? "accepted" : "rejected");
     outputs_.fix(fix);
   }
-  for (const core::RfidEvent& event : fusion_.takeRfidEvents()) {
+  for (const navigation::RfidEvent& event : fusion_.takeRfidEvents()) {
     monorail_RailFix fix;
     dds::toDds(settings_.crane_id, event, fix);
     spdlog::warn("tag {}: {}", event.epc,
-                 event.kind == core::RfidEvent::Kind::kMissedTag ? "missed" : "unknown");
+                 event.kind == navigation::RfidEvent::Kind::kMissedTag ? "missed" : "unknown");
     outputs_.fix(fix);
   }
 }

@@ -7,14 +7,14 @@
 #include <string>
 
 #include "monorail.h"
-#include "monorail/core/track_fusion.hpp"
+#include "monorail/navigation/track_fusion.hpp"
 #include "report.hpp"
 
 namespace monorail::nodes {
 
 struct FusionNodeSettings {
   std::string crane_id;
-  core::TrackNavigatorConfig navigator;
+  navigation::TrackNavigatorConfig navigator;
   double restart_sigma_m = 10.0;  ///< the chainage sigma when the SINS aligns anew, m
 };
 
@@ -26,7 +26,7 @@ struct FusionOutputs {
 
 class FusionNode {
  public:
-  FusionNode(const FusionNodeSettings& settings, const core::TrackMap& map, Report& report,
+  FusionNode(const FusionNodeSettings& settings, const navigation::TrackMap& map, Report& report,
              FusionOutputs outputs);
   /// Reads are taken at the first update at or after their time, whenever they arrive.
   void onRead(const monorail_RfidRead& read);
@@ -35,13 +35,13 @@ class FusionNode {
   void onState(const monorail_NavState& state);
 
  private:
-  void start(const monorail_NavState& state, const core::AlignmentResult& alignment);
-  void send(const core::NavigationCorrection& correction);
+  void start(const monorail_NavState& state, const navigation::AlignmentResult& alignment);
+  void send(const navigation::NavigationCorrection& correction);
   void publishPose(const monorail_NavState& state);
   void publishFixes();
 
   FusionNodeSettings settings_;
-  core::TrackFusion fusion_;
+  navigation::TrackFusion fusion_;
   Report& report_;
   FusionOutputs outputs_;
   std::uint64_t run_id_ = 0;

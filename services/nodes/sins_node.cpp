@@ -10,8 +10,8 @@
 
 namespace monorail::nodes {
 
-SinsNode::SinsNode(const SinsNodeSettings& settings, const core::TrackMap& map, Report& report,
-                   Publish publish, Answer answer)
+SinsNode::SinsNode(const SinsNodeSettings& settings, const navigation::TrackMap& map,
+                   Report& report, Publish publish, Answer answer)
     : settings_(settings),
       stand_(map.position(settings.navigator.init_chainage_m, 0.0, -settings.navigator.hang_m)),
       rail_yaw_rad_(map.yaw_rad(settings.navigator.init_chainage_m)),
@@ -23,7 +23,7 @@ SinsNode::SinsNode(const SinsNodeSettings& settings, const core::TrackMap& map, 
 
 void SinsNode::restart() {
   navigator_.emplace(settings_.navigator, stand_, rail_yaw_rad_);
-  checker_ = core::ImuSampleChecker();
+  checker_ = navigation::ImuSampleChecker();
   run_id_ = 0;
   sequence_ = 0;
   last_aligning_ns_ = 0;
@@ -35,7 +35,8 @@ void SinsNode::onBatch(const monorail_ImuBatch& batch) {
   if (!acceptSequence(batch.sequence_number)) return;
   auto samples = dds::fromDds(batch);
   if (!samples) return report_.rejected(samples.error().message);
-  for (const core::ImuSample& sample : samples.value()) onSample(sample, batch.sequence_number);
+  for (const navigation::ImuSample& sample : samples.value())
+    onSample(sample, batch.sequence_number);
   process();
 }
 
@@ -60,14 +61,15 @@ bool SinsNode::acceptSequence(std::uint64_t sequence) {
   return true;
 }
 
-void SinsNode::onSample(const core::ImuSample& sample, std::uint64_t sequence) {
+void SinsNode::onSample(const navigation::ImuSample& sample, std::uint64_t sequence) {
   const auto rejection = checker_.check(sample);
   if (!rejection) return accept(sample);
   const std::string sample_at = "ImuBatch crane '" + settings_.crane_id + "' sequence " +
                                 std::to_string(sequence) + " t " + std::to_string(sample.t_ns) +
                                 " ns: ";
-  const std::string at = sample_at + core::toString(rejection->fault) + ": " + rejection->detail;
-  if (rejection->fault != core::ImuFault::kGap) return report_.rejected(at);
+  const std::string at =
+      sample_at + navigation::toString(rejection->fault) + ": " + rejection->detail;
+  if (rejection->fault != navigation::ImuFault::kGap) return report_.rejected(at);
   const std::int64_t period = *checker_.samplePeriod_ns();
   const std::int64_t missing = (sample.t_ns - last_sample_.t_ns) / period - 1;
   if (missing > settings_.max_bridged_samples) {
@@ -80,20 +82,20 @@ void SinsNode::onSample(const core::ImuSample& sample, std::uint64_t sequence) {
   // which keeps the compensation's uniform time base.
   report_.samples_lost += static_cast<std::uint64_t>(missing);
   for (std::int64_t i = 1; i <= missing; ++i) {
-    core::ImuSample held = last_sample_;
+    navigation::ImuSample held = last_sample_;
     held.t_ns = last_sample_.t_ns + period;
     static_cast<void>(checker_.check(held));
     accept(held);
   }
   // Bridged, the sample is judged again, now for what the gap hid (its range, say).
   if (const auto after_gap = checker_.check(sample)) {
-    return report_.rejected(sample_at + core::toString(after_gap->fault) + ": " +
+    return report_.rejected(sample_at + navigation::toString(after_gap->fault) + ": " +
                             after_gap->detail);
   }
   accept(sample);
 }
 
-void SinsNode::accept(const core::ImuSample& sample) {
+void SinsNode::accept(const navigation::ImuSample& sample) {
   if (run_id_ == 0) run_id_ = static_cast<std::uint64_t>(sample.t_ns);
   last_sample_ = sample;
   navigator_->addImu(sample);
@@ -119,7 +121,7 @@ void SinsNode::process() {
   }
 }
 
-void SinsNode::publish(const core::InertialOutput& output) {
+void SinsNode::publish(const navigation::InertialOutput& output) {
   monorail_NavState state;
   dds::toDds(settings_.crane_id, run_id_, sequence_, navigator_->samplePeriod_ns(), output,
              navigator_->calibration(), covariance_storage_, state);
@@ -136,7 +138,7 @@ SinsNode::Taken SinsNode::takeCorrection(const monorail_NavCorrection& c, std::u
     report_.rejected(correction.error().message);
     return Taken::kIgnored;
   }
-  core::ImuCalibration calibration = navigator_->calibration();
+  navigation::ImuCalibration calibration = navigator_->calibration();
   calibration.gyro.bias = correction.value().calibration.gyro.bias;
   calibration.accel.bias = correction.value().calibration.accel.bias;
   if (c.sequence_number == awaited) {
@@ -148,16 +150,16 @@ SinsNode::Taken SinsNode::takeCorrection(const monorail_NavCorrection& c, std::u
 }
 
 /// Remembers what update `sequence` published, for a correction that comes late.
-void SinsNode::remember(std::uint64_t sequence, const core::EarthNavState& state) {
+void SinsNode::remember(std::uint64_t sequence, const navigation::EarthNavState& state) {
   published_.push_back({sequence, state});
   while (published_.size() > kRemembered) published_.pop_front();
 }
 
-void SinsNode::takeLate(std::uint64_t sequence, const core::EarthNavState& corrected,
-                        const core::ImuCalibration& calibration) {
+void SinsNode::takeLate(std::uint64_t sequence, const navigation::EarthNavState& corrected,
+                        const navigation::ImuCalibration& calibration) {
   for (const auto& [published_sequence, answered] : published_) {
     if (published_sequence != sequence) continue;
-    navigator_->correct(core::applyLateCorrection(navigator_->state(), answered, corrected),
+    navigator_->correct(navigation::applyLateCorrection(navigator_->state(), answered, corrected),
                         calibration);
     ++late_corrections_;
     if (late_corrections_ <= 10 || late_corrections_ % 1000 == 0) {

@@ -10,16 +10,16 @@
 #include <vector>
 
 #include "monorail.h"
-#include "monorail/core/imu_sample_checker.hpp"
-#include "monorail/core/inertial_navigator.hpp"
-#include "monorail/core/track_map.hpp"
+#include "monorail/navigation/imu_sample_checker.hpp"
+#include "monorail/navigation/inertial_navigator.hpp"
+#include "monorail/navigation/track_map.hpp"
 #include "report.hpp"
 
 namespace monorail::nodes {
 
 struct SinsNodeSettings {
   std::string crane_id;
-  core::TrackNavigatorConfig navigator;
+  navigation::TrackNavigatorConfig navigator;
   int max_bridged_samples = 20;  ///< a longer gap starts a new alignment
 };
 
@@ -31,7 +31,7 @@ class SinsNode {
   using Answer = std::function<void(std::uint64_t sequence)>;
 
   /// Aligns where the configuration says the crane stands, heading along the rail there.
-  SinsNode(const SinsNodeSettings& settings, const core::TrackMap& map, Report& report,
+  SinsNode(const SinsNodeSettings& settings, const navigation::TrackMap& map, Report& report,
            Publish publish, Answer answer);
 
   void onBatch(const monorail_ImuBatch& batch);
@@ -47,27 +47,27 @@ class SinsNode {
  private:
   void restart();
   bool acceptSequence(std::uint64_t sequence);
-  void onSample(const core::ImuSample& sample, std::uint64_t sequence);
-  void accept(const core::ImuSample& sample);
+  void onSample(const navigation::ImuSample& sample, std::uint64_t sequence);
+  void accept(const navigation::ImuSample& sample);
   void process();
-  void publish(const core::InertialOutput& output);
-  void remember(std::uint64_t sequence, const core::EarthNavState& state);
-  void takeLate(std::uint64_t sequence, const core::EarthNavState& corrected,
-                const core::ImuCalibration& calibration);
+  void publish(const navigation::InertialOutput& output);
+  void remember(std::uint64_t sequence, const navigation::EarthNavState& state);
+  void takeLate(std::uint64_t sequence, const navigation::EarthNavState& corrected,
+                const navigation::ImuCalibration& calibration);
 
   static constexpr std::size_t kRemembered = 4096;  ///< updates: tens of seconds
 
   SinsNodeSettings settings_;
-  core::Geodetic stand_;
+  navigation::Geodetic stand_;
   double rail_yaw_rad_;
   Report& report_;
   Publish publish_;
   Answer answer_;
-  std::optional<core::InertialNavigator> navigator_;
-  core::ImuSampleChecker checker_;
-  core::ImuSample last_sample_;
+  std::optional<navigation::InertialNavigator> navigator_;
+  navigation::ImuSampleChecker checker_;
+  navigation::ImuSample last_sample_;
   std::vector<double> covariance_storage_;
-  std::deque<std::pair<std::uint64_t, core::EarthNavState>> published_;
+  std::deque<std::pair<std::uint64_t, navigation::EarthNavState>> published_;
   std::uint64_t late_corrections_ = 0;
   std::uint64_t run_id_ = 0;
   std::uint64_t sequence_ = 0;

@@ -47,9 +47,9 @@ class Capture {
   Capture(const RecordOptions& options, std::vector<mcap::Attachment> attachments)
       : options_(options), attachments_(std::move(attachments)) {}
 
-  core::Result<core::Success> write(const RecordedTopic& topic,
-                                    const std::map<std::string, std::string>& writer_qos,
-                                    const dds::RawSample& sample, std::uint64_t log_time_ns) {
+  navigation::Result<navigation::Success> write(
+      const RecordedTopic& topic, const std::map<std::string, std::string>& writer_qos,
+      const dds::RawSample& sample, std::uint64_t log_time_ns) {
     if (!writer_ || splitDue()) {
       if (auto opened = openNext(); !opened) return opened;
     }
@@ -62,17 +62,17 @@ class Capture {
   }
 
   /// Closes the open chunk once it is chunk_seconds old.
-  core::Result<core::Success> closeOldChunk() {
-    if (!writer_ || writer_->chunkBytesOpen() == 0) return core::Success{};
+  navigation::Result<navigation::Success> closeOldChunk() {
+    if (!writer_ || writer_->chunkBytesOpen() == 0) return navigation::Success{};
     if (std::chrono::steady_clock::now() - chunk_opened_ <
         std::chrono::duration<double>(options_.chunk_seconds)) {
-      return core::Success{};
+      return navigation::Success{};
     }
     return writer_->closeChunk();
   }
 
-  core::Result<core::Success> finish() {
-    if (!writer_) return core::Success{};
+  navigation::Result<navigation::Success> finish() {
+    if (!writer_) return navigation::Success{};
     auto done = writer_->finish();
     finished_bytes_ += writer_->bytesWritten();
     spdlog::info("{}: {} messages, {} bytes", writer_->path(), writer_->messages(),
@@ -105,7 +105,7 @@ class Capture {
     return stem + suffix;
   }
 
-  core::Result<core::Success> openNext() {
+  navigation::Result<navigation::Success> openNext() {
     if (auto done = finish(); !done) return done;
     mcap::WriterOptions options;
     options.compression =
@@ -122,12 +122,12 @@ class Capture {
     channels_.clear();
     ++files_;
     spdlog::info("recording into {}", writer_->path());
-    return core::Success{};
+    return navigation::Success{};
   }
 
-  core::Result<std::uint16_t> channelOf(const RecordedTopic& topic,
-                                        const std::map<std::string, std::string>& writer_qos,
-                                        dds::SampleKind kind) {
+  navigation::Result<std::uint16_t> channelOf(const RecordedTopic& topic,
+                                              const std::map<std::string, std::string>& writer_qos,
+                                              dds::SampleKind kind) {
     const std::string partition =
         writer_qos.contains("partition") ? writer_qos.at("partition") : "";
     const auto key = std::make_tuple(std::string(topic.info.name), partition, kind);
@@ -179,7 +179,7 @@ std::map<std::string, std::string> writerQos(RecordedTopic& topic, dds_instance_
   return metadata;
 }
 
-core::Result<std::vector<dds::TopicInfo>> selectTopics(const RecordOptions& options) {
+navigation::Result<std::vector<dds::TopicInfo>> selectTopics(const RecordOptions& options) {
   std::vector<dds::TopicInfo> selected;
   for (const dds::TopicInfo& info : dds::projectTopics()) {
     if (options.all || std::find(options.topics.begin(), options.topics.end(), info.name) !=
@@ -191,23 +191,24 @@ core::Result<std::vector<dds::TopicInfo>> selectTopics(const RecordOptions& opti
     const auto known = std::find_if(selected.begin(), selected.end(),
                                     [&](const dds::TopicInfo& i) { return name == i.name; });
     if (known == selected.end()) {
-      return core::Error{"--topics: '" + name + "' is not one of the project's topics"};
+      return navigation::Error{"--topics: '" + name + "' is not one of the project's topics"};
     }
   }
   return selected;
 }
 
 /// The files to attach, read now: a capture that cannot carry them is not started.
-core::Result<std::vector<mcap::Attachment>> readAttachments(const std::vector<std::string>& specs) {
+navigation::Result<std::vector<mcap::Attachment>> readAttachments(
+    const std::vector<std::string>& specs) {
   std::vector<mcap::Attachment> attachments;
   for (const std::string& spec : specs) {
     const std::size_t equals = spec.find('=');
     if (equals == std::string::npos || equals == 0 || equals + 1 == spec.size()) {
-      return core::Error{"--attach '" + spec + "': expected NAME=FILE"};
+      return navigation::Error{"--attach '" + spec + "': expected NAME=FILE"};
     }
     const std::string path = spec.substr(equals + 1);
     std::ifstream in(path, std::ios::binary);
-    if (!in) return core::Error{"--attach: cannot read " + path};
+    if (!in) return navigation::Error{"--attach: cannot read " + path};
     mcap::Attachment a;
     a.name = spec.substr(0, equals);
     a.data.assign(std::istreambuf_iterator<char>(in), {});

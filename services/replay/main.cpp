@@ -45,7 +45,7 @@ class Replayer {
       : options_(options), recorded_(recorded), participant_(participant) {}
 
   /// Topics and writers for every channel selected; an error names the channel.
-  core::Result<core::Success> setUp() {
+  navigation::Result<navigation::Success> setUp() {
     for (const auto& [id, channel] : recorded_.channels) {
       const std::string topic = dds::ddsTopicOf(channel);
       if (!options_.topics.empty() && std::find(options_.topics.begin(), options_.topics.end(),
@@ -54,17 +54,19 @@ class Replayer {
       }
       const auto schema = recorded_.schemas.find(channel.schema_id);
       if (schema == recorded_.schemas.end() || channel.message_encoding != "cdr") {
-        return core::Error{"channel " + std::to_string(id) + " '" + channel.topic +
-                           "': not CDR with a schema, so not a DDS sample"};
+        return navigation::Error{"channel " + std::to_string(id) + " '" + channel.topic +
+                                 "': not CDR with a schema, so not a DDS sample"};
       }
       auto kind = dds::sampleKindOf(channel);
-      if (!kind) return core::Error{"channel '" + channel.topic + "': " + kind.error().message};
+      if (!kind)
+        return navigation::Error{"channel '" + channel.topic + "': " + kind.error().message};
       auto writer = writerFor(topic, schema->second.name, channel.metadata);
-      if (!writer) return core::Error{"channel '" + channel.topic + "': " + writer.error().message};
+      if (!writer)
+        return navigation::Error{"channel '" + channel.topic + "': " + writer.error().message};
       routes_[id] = {topics_.at(topic).get(), writer.value(), kind.value()};
     }
-    if (routes_.empty()) return core::Error{"no channel of the capture is selected"};
-    return core::Success{};
+    if (routes_.empty()) return navigation::Error{"no channel of the capture is selected"};
+    return navigation::Success{};
   }
 
   /// Waits until every writer has `readers` readers, at most wait_for_readers_s.
@@ -180,8 +182,8 @@ class Replayer {
     }
   }
 
-  core::Result<dds_entity_t> writerFor(const std::string& topic, const std::string& type,
-                                       const std::map<std::string, std::string>& metadata) {
+  navigation::Result<dds_entity_t> writerFor(const std::string& topic, const std::string& type,
+                                             const std::map<std::string, std::string>& metadata) {
     const std::string partition = metadata.contains("partition") ? metadata.at("partition") : "";
     const auto key = std::make_pair(topic, partition);
     if (const auto it = writers_.find(key); it != writers_.end()) return it->second.handle();

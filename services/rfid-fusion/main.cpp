@@ -18,7 +18,7 @@ namespace {
 /// The FusionNode on DDS.
 class Fusion {
  public:
-  Fusion(const nodes::FusionNodeSettings& settings, const core::TrackMap& map,
+  Fusion(const nodes::FusionNodeSettings& settings, const navigation::TrackMap& map,
          dds::Participant& participant)
       : crane_id_(settings.crane_id),
         state_topic_(participant),

@@ -11,11 +11,11 @@
 
 #include "../common/startup.hpp"
 #include "monorail/adapters/dds/convert.hpp"
-#include "monorail/adapters/scenario_file.hpp"
-#include "monorail/adapters/simulation_csv.hpp"
+#include "monorail/adapters/simulation/scenario_file.hpp"
+#include "monorail/adapters/simulation/simulation_csv.hpp"
 #include "monorail/adapters/track_files.hpp"
-#include "monorail/core/simulated_crane.hpp"
-#include "monorail/core/stop_trial.hpp"
+#include "monorail/experiments/stop_trial.hpp"
+#include "monorail/simulation/simulated_crane.hpp"
 
 namespace monorail {
 namespace {
@@ -34,7 +34,7 @@ struct SimOptions {
 
 /// What the navigation got right and wrong, judged against the truth.
 struct Evaluation {
-  std::optional<core::StopTarget> target;
+  std::optional<navigation::StopTarget> target;
   std::vector<double> along_track_errors_m;
   double nees_sum = 0.0;
   bool claimed = false;
@@ -47,10 +47,10 @@ struct Evaluation {
 class Sim {
  public:
   Sim(const std::string& crane_id, const SimOptions& options,
-      const core::SimulationScenario& scenario, dds::Participant& participant)
+      const simulation::SimulationScenario& scenario, dds::Participant& participant)
       : crane_id_(crane_id),
         options_(options),
-        crane_(scenario, core::DriverModelConfig{}, options.seed),
+        crane_(scenario, navigation::DriverModelConfig{}, options.seed),
         dwell_s_(scenario.motion.start_dwell_s),
         imu_topic_(participant),
         read_topic_(participant),
@@ -76,12 +76,12 @@ class Sim {
     double at_rest_since_s = -1.0;
     bool moved = false;
     for (;;) {
-      const core::SimulatedCrane::Step step = crane_.step();
-      const double t_s = core::secondsFromNanoseconds(step.imu.t_ns);
-      for (const core::RfidRead& read : step.reads) publishRead(read);
+      const simulation::SimulatedCrane::Step step = crane_.step();
+      const double t_s = navigation::secondsFromNanoseconds(step.imu.t_ns);
+      for (const navigation::RfidRead& read : step.reads) publishRead(read);
       if (record_) {
         record_->imu(step.imu);
-        for (const core::RfidRead& read : step.reads) record_->rfid(read);
+        for (const navigation::RfidRead& read : step.reads) record_->rfid(read);
       }
       batch_.push_back(step.imu);
       if (static_cast<int>(batch_.size()) >= options_.batch) publishBatch();
@@ -125,22 +125,23 @@ class Sim {
   int missedDetected(double final_m) const { return countMissed(final_m, true); }
   /// Writes what the crane published (imu.csv, rfid.csv) and the poses it judged (poses.csv:
   /// t,chainage_m,sigma_m,truth_m) into `folder`, for reprocessing offline.
-  core::Result<core::Success> recordInto(const std::string& folder) {
+  navigation::Result<navigation::Success> recordInto(const std::string& folder) {
     auto sink = adapters::SimulationCsvSink::create(folder);
     if (!sink) return sink.error();
     record_ = std::move(sink).value();
     poses_out_ = std::fopen((folder + "/poses.csv").c_str(), "w");
-    if (poses_out_ == nullptr) return core::Error{folder + "/poses.csv: cannot write"};
+    if (poses_out_ == nullptr) return navigation::Error{folder + "/poses.csv: cannot write"};
     std::fputs("t,chainage_m,sigma_m,truth_m\n", poses_out_);
-    return core::Success{};
+    return navigation::Success{};
   }
-  core::Result<core::Success> closeRecord() {
+  navigation::Result<navigation::Success> closeRecord() {
     if (poses_out_ != nullptr) std::fclose(poses_out_);
-    return record_ ? record_->close() : core::Result<core::Success>(core::Success{});
+    return record_ ? record_->close()
+                   : navigation::Result<navigation::Success>(navigation::Success{});
   }
 
  private:
-  void publishRead(const core::RfidRead& read) {
+  void publishRead(const navigation::RfidRead& read) {
     read_tags_.insert(read.epc);
     monorail_RfidRead sample;
     dds::toDds(crane_id_, ++read_sequence_, read, sample);
@@ -153,7 +154,7 @@ class Sim {
     batch_.clear();
   }
   void publishTruth(double t_s) {
-    const core::Jet truth = crane_.truth(t_s);
+    const navigation::Jet truth = crane_.truth(t_s);
     monorail_CraneTruth sample{};
     static_cast<void>(dds::copyKey(sample.crane_id, sizeof sample.crane_id, crane_id_, "crane"));
     sample.t_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
@@ -165,8 +166,9 @@ class Sim {
   /// Standing still counts as the end of the stop only when the advice is to stop there, not
   /// while the navigation is away (no-pose) or the target is not yet known.
   bool stopPhase() const {
-    return last_phase_ == core::StopPhase::kStop || last_phase_ == core::StopPhase::kHeld ||
-           last_phase_ == core::StopPhase::kOvershoot;
+    return last_phase_ == navigation::StopPhase::kStop ||
+           last_phase_ == navigation::StopPhase::kHeld ||
+           last_phase_ == navigation::StopPhase::kOvershoot;
   }
 
   void takeInputs(double t_s) {
@@ -179,7 +181,8 @@ class Sim {
       last_speed_ = advisory.value().advised_speed_mps;
       // Dispatch may end the stop (and the advisor go idle) before the crane has come to rest
       // after an overshoot: the stop's last phase is what the run ended in.
-      if (advisory.value().phase != core::StopPhase::kIdle) last_phase_ = advisory.value().phase;
+      if (advisory.value().phase != navigation::StopPhase::kIdle)
+        last_phase_ = advisory.value().phase;
       crane_.command(t_s, last_speed_);
       if (advisory.value().in_tolerance && evaluation_.target) {
         evaluation_.claimed = true;
@@ -192,8 +195,8 @@ class Sim {
     poses_.takeAll([&](const monorail_FusedPose& p, const dds_sample_info_t& info) {
       if (!info.valid_data || std::string(p.crane_id) != crane_id_) return;
       auto pose = dds::fromDds(p);
-      if (!pose || pose.value().status == core::NavigationStatus::kAligning) return;
-      const double pose_s = core::secondsFromNanoseconds(pose.value().t_ns);
+      if (!pose || pose.value().status == navigation::NavigationStatus::kAligning) return;
+      const double pose_s = navigation::secondsFromNanoseconds(pose.value().t_ns);
       if (pose_s > crane_.drivenUntil_s() || pose.value().sigma_chainage_m <= 0.0) return;
       const double error = pose.value().chainage_m - crane_.truth(pose_s).value;
       evaluation_.along_track_errors_m.push_back(error);
@@ -219,9 +222,9 @@ class Sim {
   /// Tags the antenna went past without a single read (and, with `reported`, that the
   /// navigation reported).
   int countMissed(double final_m, bool reported) const {
-    const core::ReaderConfig& reader = scenario().reader;
+    const simulation::ReaderConfig& reader = scenario().reader;
     int count = 0;
-    for (const core::Tag& tag : crane_.tags()) {
+    for (const simulation::Tag& tag : crane_.tags()) {
       const bool passed =
           tag.true_chainage_m > scenario().motion.start_chainage_m + reader.antenna_offset_m &&
           tag.true_chainage_m + 0.5 * reader.read_zone_m < final_m + reader.antenna_offset_m;
@@ -232,11 +235,11 @@ class Sim {
     }
     return count;
   }
-  const core::SimulationScenario& scenario() const { return crane_.scenario(); }
+  const simulation::SimulationScenario& scenario() const { return crane_.scenario(); }
 
   std::string crane_id_;
   SimOptions options_;
-  core::SimulatedCrane crane_;
+  simulation::SimulatedCrane crane_;
   double dwell_s_;
   dds::Topic<monorail_ImuBatch> imu_topic_;
   dds::Topic<monorail_RfidRead> read_topic_;
@@ -253,12 +256,12 @@ class Sim {
   dds::Reader<monorail_StopTarget> targets_;
   dds::Reader<monorail_RailFix> fixes_;
   service::Status status_;
-  std::vector<core::ImuSample> batch_;
+  std::vector<navigation::ImuSample> batch_;
   std::vector<monorail_ImuIncrement> storage_;
   std::uint64_t batch_sequence_ = 0;
   std::uint64_t read_sequence_ = 0;
   double last_speed_ = 0.0;
-  core::StopPhase last_phase_ = core::StopPhase::kIdle;
+  navigation::StopPhase last_phase_ = navigation::StopPhase::kIdle;
   Evaluation evaluation_;
   std::set<std::string> read_tags_;
   std::set<std::string> missed_reported_;
@@ -278,7 +281,7 @@ void writeResult(const std::string& path, const std::string& crane_id, const Sim
   out << "{\n  \"crane_id\": \"" << crane_id << "\",\n  \"target_m\": " << target
       << ",\n  \"final_chainage_m\": " << final_m << ",\n  \"stop_error_m\": " << final_m - target
       << ",\n  \"along_track_error_p95_m\": "
-      << core::absoluteQuantile(e.along_track_errors_m, 0.95)
+      << experiments::absoluteQuantile(e.along_track_errors_m, 0.95)
       << ",\n  \"along_track_samples\": " << e.along_track_errors_m.size()
       << ",\n  \"nees_mean\": " << nees
       << ",\n  \"claimed_in_tolerance\": " << (e.claimed ? "true" : "false")
@@ -320,9 +323,10 @@ int main(int argc, char** argv) {
   auto scenario = adapters::loadScenario(options.scenario_path);
   if (!scenario) return startup.fail(scenario.error().message);
   // The crane of run R of `monorail stop-trial --seed S`.
-  options.seed = core::trialRunSeed(options.seed, options.run);
+  options.seed = experiments::trialRunSeed(options.seed, options.run);
   if (!survey_out.empty()) {
-    const core::SimulatedCrane crane(scenario.value(), core::DriverModelConfig{}, options.seed);
+    const simulation::SimulatedCrane crane(scenario.value(), navigation::DriverModelConfig{},
+                                           options.seed);
     const auto written =
         adapters::writeTrackMap(survey_out + "/track.csv", survey_out + "/tags.csv",
                                 crane.surveyedVertices(), crane.surveyedTags());

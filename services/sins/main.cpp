@@ -15,7 +15,7 @@ namespace {
 /// a wait for the fusion's correction of it.
 class Sins {
  public:
-  Sins(const service::SinsSettings& settings, const core::TrackMap& map,
+  Sins(const service::SinsSettings& settings, const navigation::TrackMap& map,
        dds::Participant& participant)
       : settings_(settings),
         imu_topic_(participant),

@@ -19,7 +19,7 @@ namespace {
 /// The AdvisorNode on DDS, with the wall-clock watch of the poses.
 class Advisor {
  public:
-  Advisor(const service::AdvisorSettings& settings, const core::TrackMap& map,
+  Advisor(const service::AdvisorSettings& settings, const navigation::TrackMap& map,
           dds::Participant& participant)
       : crane_id_(settings.node.crane_id),
         pose_timeout_(settings.pose_timeout_s),

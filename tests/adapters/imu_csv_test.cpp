@@ -94,7 +94,7 @@ TEST(ImuCsv, WriterAndReaderRoundTripBitForBit) {
   const auto path = dir.path("imu.csv");
   auto writer = ImuCsvWriter::create(path);
   ASSERT_TRUE(writer);
-  const core::ImuSample sample{
+  const navigation::ImuSample sample{
       123'456'789, {1.0 / 3.0, -2e-9, 7.123456789012345e-5}, {0.1, 1e-300, -9.80665 / 100.0}};
   writer.value().write(sample);
   ASSERT_TRUE(writer.value().close());

@@ -14,7 +14,7 @@ namespace {
 TEST(NavCsv, EarthRowsRoundTripBitForBit) {
   testing::ScratchDirectory dir;
   const auto path = dir.path("nav.csv");
-  core::EarthNavState state;
+  navigation::EarthNavState state;
   state.t_ns = 150'040'000'000;
   state.q_nb = Eigen::Quaterniond(0.9, 0.1, -0.3, 0.2).normalized();
   state.v_n = {2.000000001, -1e-7, 3e-9};

@@ -47,7 +47,7 @@ TEST(RfidCsv, RejectsEachBadLineWithFileLineAndWhat) {
     const auto path = dir.file("rfid.csv", kHeader + body + "\n");
     auto reader = RfidCsvReader::open(path);
     ASSERT_TRUE(reader);
-    core::Result<std::optional<core::RfidRead>> read = reader.value().next();
+    navigation::Result<std::optional<navigation::RfidRead>> read = reader.value().next();
     while (read && read.value()) read = reader.value().next();
     ASSERT_FALSE(read) << body;
     EXPECT_NE(read.error().message.find(path + expected), std::string::npos)

@@ -6,25 +6,26 @@
 #include <numbers>
 #include <vector>
 
-#include "monorail/core/classical_motion.hpp"
-#include "monorail/core/imu_error_model.hpp"
-#include "monorail/core/strapdown.hpp"
+#include "monorail/navigation/strapdown.hpp"
+#include "monorail/simulation/classical_motion.hpp"
+#include "monorail/simulation/imu_error_model.hpp"
 
 namespace {
 
-using monorail::core::EarthFrame;
-using monorail::core::ImuSample;
+using monorail::navigation::EarthFrame;
+using monorail::navigation::ImuSample;
 
 constexpr std::int64_t kPeriod_ns = 5'000'000;  // 200 Hz
 constexpr std::size_t kPoolSize = 4096;
 
-const monorail::core::Geodetic kSite{0.697, 2.030, 50.0};
+const monorail::navigation::Geodetic kSite{0.697, 2.030, 50.0};
 
 /// A pool of realistic samples (a still FOG IMU, noise on) to cycle through.
 const std::vector<ImuSample>& samplePool() {
   static const std::vector<ImuSample> pool = [] {
-    const monorail::core::StationaryOnEarth stand{kSite, {0.01, 0.02, 0.5}};
-    monorail::core::ImuErrorInjector injector(monorail::core::ImuErrorModel::paperFibreOptic(), 1);
+    const monorail::simulation::StationaryOnEarth stand{kSite, {0.01, 0.02, 0.5}};
+    monorail::simulation::ImuErrorInjector injector(
+        monorail::simulation::ImuErrorModel::paperFibreOptic(), 1);
     std::vector<ImuSample> samples;
     for (std::size_t k = 0; k < kPoolSize; ++k) {
       const auto t = static_cast<std::int64_t>(k);
@@ -38,9 +39,9 @@ const std::vector<ImuSample>& samplePool() {
 void BM_StrapdownUpdate(benchmark::State& state) {
   const int subsamples = static_cast<int>(state.range(0));
   const auto& pool = samplePool();
-  monorail::core::EarthNavState initial;
+  monorail::navigation::EarthNavState initial;
   initial.position = kSite;
-  monorail::core::Strapdown<EarthFrame> strapdown(subsamples, initial);
+  monorail::navigation::Strapdown<EarthFrame> strapdown(subsamples, initial);
   std::int64_t t_ns = 0;
   std::size_t index = 0;
   for (auto _ : state) {

@@ -47,7 +47,8 @@ void garbageImu(dds::Participant& participant, const std::string& crane) {
   std::vector<std::vector<monorail_ImuIncrement>> storage(8);
   std::vector<monorail_ImuBatch> batches(8);
   const auto batch = [&](std::size_t i, std::uint64_t sequence, std::int64_t t_ns, double value) {
-    const core::ImuSample sample{t_ns, Eigen::Vector3d(value, 0, 0), Eigen::Vector3d(0, 0, 0.098)};
+    const navigation::ImuSample sample{t_ns, Eigen::Vector3d(value, 0, 0),
+                                       Eigen::Vector3d(0, 0, 0.098)};
     dds::toDds(crane, sequence, {sample}, monorail_IMU_STATUS_OK, storage[i], batches[i]);
   };
   batch(0, 1, 10'000'000, 0.0);
@@ -63,17 +64,17 @@ void garbageImu(dds::Participant& participant, const std::string& crane) {
 
 void garbageRfid(dds::Participant& participant, const std::string& crane) {
   std::vector<monorail_RfidRead> reads(3);
-  dds::toDds(crane, 1, core::RfidRead{1'000'000, 1, "E2801160", 1, kNaN}, reads[0]);
-  dds::toDds(crane, 2, core::RfidRead{2'000'000, 1, "E2801160", 1, 500.0}, reads[1]);
-  dds::toDds(crane, 3, core::RfidRead{3'000'000, 1, "E2801160", 1, -60.0}, reads[2]);
+  dds::toDds(crane, 1, navigation::RfidRead{1'000'000, 1, "E2801160", 1, kNaN}, reads[0]);
+  dds::toDds(crane, 2, navigation::RfidRead{2'000'000, 1, "E2801160", 1, 500.0}, reads[1]);
+  dds::toDds(crane, 3, navigation::RfidRead{3'000'000, 1, "E2801160", 1, -60.0}, reads[2]);
   reads[2].epc[0] = '\0';  // empty EPC
   publishAll(participant, crane, reads);
 }
 
 monorail_FusedPose plainPose(const std::string& crane, double chainage_m) {
-  core::FusedState state;
+  navigation::FusedState state;
   state.t_ns = 1'000'000'000;
-  state.status = core::NavigationStatus::kNavigating;
+  state.status = navigation::NavigationStatus::kNavigating;
   state.standing_still = true;
   state.chainage_m = chainage_m;
   state.sigma_chainage_m = 0.01;

@@ -15,22 +15,24 @@ constexpr std::uint32_t kXcdr1 = 1;
 constexpr std::uint32_t kXcdr2 = 2;
 }  // namespace
 
-core::Result<core::Success> decodeCdr(std::span<const std::uint8_t> cdr,
-                                      const dds_topic_descriptor_t& descriptor, void* sample) {
+navigation::Result<navigation::Success> decodeCdr(std::span<const std::uint8_t> cdr,
+                                                  const dds_topic_descriptor_t& descriptor,
+                                                  void* sample) {
   std::memset(sample, 0, descriptor.m_size);
   if (cdr.size() < 4 || cdr[0] != 0 || cdr[1] > 0x0b) {
-    return core::Error{std::string(descriptor.m_typename) + ": " + std::to_string(cdr.size()) +
-                       " bytes without a CDR encapsulation header"};
+    return navigation::Error{std::string(descriptor.m_typename) + ": " +
+                             std::to_string(cdr.size()) +
+                             " bytes without a CDR encapsulation header"};
   }
   if (cdr.size() == 4) {
-    return core::Error{std::string(descriptor.m_typename) + ": a CDR header and no sample"};
+    return navigation::Error{std::string(descriptor.m_typename) + ": a CDR header and no sample"};
   }
   // Identifiers (XTypes 7.6.3.1.2): 0/1 XCDR1 big/little endian, 6..11 XCDR2 kinds; odd is LE.
   const bool little = (cdr[1] & 1) != 0;
   const std::uint32_t version = cdr[1] >= 6 ? kXcdr2 : kXcdr1;
   if (cdr[1] >= 2 && cdr[1] < 6) {
-    return core::Error{std::string(descriptor.m_typename) +
-                       ": parameter-list CDR is not read here"};
+    return navigation::Error{std::string(descriptor.m_typename) +
+                             ": parameter-list CDR is not read here"};
   }
   std::vector<char> body(cdr.begin() + 4, cdr.end());
   std::uint32_t size = static_cast<std::uint32_t>(body.size());
@@ -38,14 +40,15 @@ core::Result<core::Success> decodeCdr(std::span<const std::uint8_t> cdr,
   const bool swap = little != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
   if (dds_stream_normalize_data(body.data(), &offset, size, swap, version, descriptor.m_ops) ==
       nullptr) {
-    return core::Error{std::string(descriptor.m_typename) + ": " + std::to_string(cdr.size()) +
-                       " bytes that are not a valid sample of the type (lengths or bounds)"};
+    return navigation::Error{std::string(descriptor.m_typename) + ": " +
+                             std::to_string(cdr.size()) +
+                             " bytes that are not a valid sample of the type (lengths or bounds)"};
   }
   dds_istream_t in;
   dds_istream_init(&in, size, body.data(), version);
   dds_stream_read(&in, static_cast<char*>(sample), descriptor.m_ops);
   dds_istream_fini(&in);
-  return core::Success{};
+  return navigation::Success{};
 }
 
 void freeDecoded(void* sample, const dds_topic_descriptor_t& descriptor) {

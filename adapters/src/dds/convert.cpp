@@ -51,44 +51,45 @@ std::string whereAt(const char* topic, const char* crane_id, std::size_t capacit
 }
 
 /// A unit quaternion from the wire: finite and of norm 1 within 1e-6, then normalised.
-core::Result<Eigen::Quaterniond> unitQuaternion(const double (&in)[4], const std::string& at) {
-  if (!allFinite(in)) return core::Error{at + "attitude is not finite"};
+navigation::Result<Eigen::Quaterniond> unitQuaternion(const double (&in)[4],
+                                                      const std::string& at) {
+  if (!allFinite(in)) return navigation::Error{at + "attitude is not finite"};
   const Eigen::Quaterniond q = quaternion(in);
   if (std::abs(q.norm() - 1.0) > 1e-6) {
-    return core::Error{at + "attitude quaternion has norm " + std::to_string(q.norm())};
+    return navigation::Error{at + "attitude quaternion has norm " + std::to_string(q.norm())};
   }
   return q;
 }
 
-core::Result<core::Geodetic> geodetic(double lat_rad, double lon_rad, double h_m,
-                                      const std::string& at) {
+navigation::Result<navigation::Geodetic> geodetic(double lat_rad, double lon_rad, double h_m,
+                                                  const std::string& at) {
   if (!std::isfinite(lat_rad) || !std::isfinite(lon_rad) || !std::isfinite(h_m) ||
       std::abs(lat_rad) > M_PI / 2 || std::abs(lon_rad) > M_PI || std::abs(h_m) > 1e5) {
-    return core::Error{at + "position is not finite or out of range"};
+    return navigation::Error{at + "position is not finite or out of range"};
   }
-  return core::Geodetic{lat_rad, lon_rad, h_m};
+  return navigation::Geodetic{lat_rad, lon_rad, h_m};
 }
 
 }  // namespace
 
-core::Result<core::Success> copyKey(char* out, std::size_t capacity, const std::string& text,
-                                    const char* what) {
+navigation::Result<navigation::Success> copyKey(char* out, std::size_t capacity,
+                                                const std::string& text, const char* what) {
   if (text.empty() || text.size() >= capacity) {
-    return core::Error{std::string(what) + " must have 1 to " + std::to_string(capacity - 1) +
-                       " characters: '" + text + "'"};
+    return navigation::Error{std::string(what) + " must have 1 to " + std::to_string(capacity - 1) +
+                             " characters: '" + text + "'"};
   }
   std::memcpy(out, text.c_str(), text.size() + 1);
-  return core::Success{};
+  return navigation::Success{};
 }
 
-core::Result<std::string> keyText(const char* in, std::size_t capacity, const char* what) {
+navigation::Result<std::string> keyText(const char* in, std::size_t capacity, const char* what) {
   const std::size_t length = strnlen(in, capacity);
-  if (length == capacity) return core::Error{std::string(what) + " is not terminated"};
+  if (length == capacity) return navigation::Error{std::string(what) + " is not terminated"};
   return std::string(in, length);
 }
 
 void toDds(const std::string& crane_id, std::uint64_t sequence,
-           const std::vector<core::ImuSample>& samples, std::uint32_t status_flags,
+           const std::vector<navigation::ImuSample>& samples, std::uint32_t status_flags,
            std::vector<monorail_ImuIncrement>& storage, monorail_ImuBatch& out) {
   out = {};
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
@@ -107,17 +108,17 @@ void toDds(const std::string& crane_id, std::uint64_t sequence,
   out.samples._release = false;
 }
 
-core::Result<std::vector<core::ImuSample>> fromDds(const monorail_ImuBatch& in) {
+navigation::Result<std::vector<navigation::ImuSample>> fromDds(const monorail_ImuBatch& in) {
   const std::string at = where("ImuBatch", in.crane_id, sizeof in.crane_id, in.sequence_number);
   if (in.samples._length > monorail_MAX_IMU_SAMPLES) {
-    return core::Error{at + "more samples than the bound"};
+    return navigation::Error{at + "more samples than the bound"};
   }
-  std::vector<core::ImuSample> samples;
+  std::vector<navigation::ImuSample> samples;
   samples.reserve(in.samples._length);
   for (std::uint32_t i = 0; i < in.samples._length; ++i) {
     const monorail_ImuIncrement& s = in.samples._buffer[i];
     if (!allFinite(s.dtheta_rad) || !allFinite(s.dv_mps)) {
-      return core::Error{at + "sample " + std::to_string(i) + " is not finite"};
+      return navigation::Error{at + "sample " + std::to_string(i) + " is not finite"};
     }
     samples.push_back({s.t_ns, vector3(s.dtheta_rad), vector3(s.dv_mps)});
   }
@@ -136,10 +137,10 @@ void toDdsAligning(const std::string& crane_id, std::uint64_t run_id, std::uint6
 }
 
 void toDds(const std::string& crane_id, std::uint64_t run_id, std::uint64_t sequence,
-           std::int64_t sample_period_ns, const core::InertialOutput& output,
-           const core::ImuCalibration& calibration, std::vector<double>& storage,
+           std::int64_t sample_period_ns, const navigation::InertialOutput& output,
+           const navigation::ImuCalibration& calibration, std::vector<double>& storage,
            monorail_NavState& out) {
-  const core::EarthNavState& state =
+  const navigation::EarthNavState& state =
       output.alignment ? output.alignment->state : output.update->state;
   toDdsAligning(crane_id, run_id, sequence, state.t_ns, out);
   out.mode = output.alignment ? monorail_NAV_ALIGNED : monorail_NAV_NAVIGATING;
@@ -159,7 +160,7 @@ void toDds(const std::string& crane_id, std::uint64_t run_id, std::uint64_t sequ
     out.dt_s = output.update->dt_s;
     out.stillness = output.update->stillness;
   } else {
-    const core::AlignmentResult& aligned = *output.alignment;
+    const navigation::AlignmentResult& aligned = *output.alignment;
     storage.assign(aligned.covariance.data(),
                    aligned.covariance.data() + aligned.covariance.size());
   }
@@ -169,7 +170,7 @@ void toDds(const std::string& crane_id, std::uint64_t run_id, std::uint64_t sequ
   out.alignment_covariance._release = false;
 }
 
-core::Result<core::InertialOutput> fromDds(const monorail_NavState& in) {
+navigation::Result<navigation::InertialOutput> fromDds(const monorail_NavState& in) {
   const std::string at = where("NavState", in.crane_id, sizeof in.crane_id, in.sequence_number);
   const auto q = unitQuaternion(in.q_nb, at);
   if (!q) return q.error();
@@ -177,40 +178,42 @@ core::Result<core::InertialOutput> fromDds(const monorail_NavState& in) {
   if (!position) return position.error();
   if (!allFinite(in.v_enu_mps) || !allFinite(in.f_enu_mps2) || !allFinite(in.gyro_bias_radps) ||
       !allFinite(in.accel_bias_mps2)) {
-    return core::Error{at + "velocity, specific force or biases are not finite"};
+    return navigation::Error{at + "velocity, specific force or biases are not finite"};
   }
-  const core::EarthNavState state{in.t_ns, q.value(), vector3(in.v_enu_mps), position.value()};
-  core::InertialOutput output;
+  const navigation::EarthNavState state{in.t_ns, q.value(), vector3(in.v_enu_mps),
+                                        position.value()};
+  navigation::InertialOutput output;
   if (in.mode == monorail_NAV_ALIGNED) {
-    constexpr std::uint32_t kCovarianceSize = core::error_state::kSize * core::error_state::kSize;
+    constexpr std::uint32_t kCovarianceSize =
+        navigation::error_state::kSize * navigation::error_state::kSize;
     if (in.alignment_covariance._length != kCovarianceSize) {
-      return core::Error{at + "an alignment needs its 15 x 15 covariance, got " +
-                         std::to_string(in.alignment_covariance._length) + " values"};
+      return navigation::Error{at + "an alignment needs its 15 x 15 covariance, got " +
+                               std::to_string(in.alignment_covariance._length) + " values"};
     }
-    core::AlignmentResult aligned;
+    navigation::AlignmentResult aligned;
     aligned.state = state;
     aligned.estimated_biases.gyro.bias = vector3(in.gyro_bias_radps);
     aligned.estimated_biases.accel.bias = vector3(in.accel_bias_mps2);
     for (std::uint32_t i = 0; i < kCovarianceSize; ++i) {
       const double value = in.alignment_covariance._buffer[i];
-      if (!std::isfinite(value)) return core::Error{at + "covariance is not finite"};
+      if (!std::isfinite(value)) return navigation::Error{at + "covariance is not finite"};
       aligned.covariance.data()[i] = value;
     }
     output.alignment = aligned;
   } else if (in.mode == monorail_NAV_NAVIGATING) {
     if (!(in.dt_s > 0.0 && in.dt_s < 1.0) || std::isnan(in.stillness) || in.stillness < 0.0) {
-      return core::Error{at + "update interval or stillness out of range"};
+      return navigation::Error{at + "update interval or stillness out of range"};
     }
-    output.update =
-        core::InertialUpdate{state, in.input_t_ns, vector3(in.f_enu_mps2), in.dt_s, in.stillness};
+    output.update = navigation::InertialUpdate{state, in.input_t_ns, vector3(in.f_enu_mps2),
+                                               in.dt_s, in.stillness};
   } else {
-    return core::Error{at + "no state while aligning"};
+    return navigation::Error{at + "no state while aligning"};
   }
   return output;
 }
 
 void toDds(const std::string& crane_id, std::uint64_t run_id, std::uint64_t sequence,
-           const core::NavigationCorrection& correction, monorail_NavCorrection& out) {
+           const navigation::NavigationCorrection& correction, monorail_NavCorrection& out) {
   out = {};
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
   out.run_id = run_id;
@@ -225,7 +228,7 @@ void toDds(const std::string& crane_id, std::uint64_t run_id, std::uint64_t sequ
   copyArray(correction.calibration.accel.bias, out.accel_bias_mps2);
 }
 
-core::Result<core::NavigationCorrection> fromDds(const monorail_NavCorrection& in) {
+navigation::Result<navigation::NavigationCorrection> fromDds(const monorail_NavCorrection& in) {
   const std::string at =
       where("NavCorrection", in.crane_id, sizeof in.crane_id, in.sequence_number);
   const auto q = unitQuaternion(in.q_nb, at);
@@ -234,16 +237,16 @@ core::Result<core::NavigationCorrection> fromDds(const monorail_NavCorrection& i
   if (!position) return position.error();
   if (!allFinite(in.v_enu_mps) || !allFinite(in.gyro_bias_radps) ||
       !allFinite(in.accel_bias_mps2)) {
-    return core::Error{at + "velocity or biases are not finite"};
+    return navigation::Error{at + "velocity or biases are not finite"};
   }
-  core::NavigationCorrection correction;
+  navigation::NavigationCorrection correction;
   correction.state = {in.t_ns, q.value(), vector3(in.v_enu_mps), position.value()};
   correction.calibration.gyro.bias = vector3(in.gyro_bias_radps);
   correction.calibration.accel.bias = vector3(in.accel_bias_mps2);
   return correction;
 }
 
-void toDds(const std::string& crane_id, std::uint64_t sequence, const core::RfidRead& read,
+void toDds(const std::string& crane_id, std::uint64_t sequence, const navigation::RfidRead& read,
            monorail_RfidRead& out) {
   out = {};
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
@@ -255,18 +258,19 @@ void toDds(const std::string& crane_id, std::uint64_t sequence, const core::Rfid
   out.rssi_dbm = read.rssi_dbm;
 }
 
-core::Result<core::RfidRead> fromDds(const monorail_RfidRead& in) {
+navigation::Result<navigation::RfidRead> fromDds(const monorail_RfidRead& in) {
   const std::string at = where("RfidRead", in.crane_id, sizeof in.crane_id, in.sequence_number);
   auto epc = keyText(in.epc, sizeof in.epc, "epc");
-  if (!epc) return core::Error{at + epc.error().message};
-  if (epc.value().empty()) return core::Error{at + "epc is empty"};
+  if (!epc) return navigation::Error{at + epc.error().message};
+  if (epc.value().empty()) return navigation::Error{at + "epc is empty"};
   if (!std::isfinite(in.rssi_dbm) || in.rssi_dbm < -150.0 || in.rssi_dbm > 30.0) {
-    return core::Error{at + "rssi_dbm is not finite or out of range"};
+    return navigation::Error{at + "rssi_dbm is not finite or out of range"};
   }
-  return core::RfidRead{in.t_ns, in.reader_id, std::move(epc).value(), in.antenna, in.rssi_dbm};
+  return navigation::RfidRead{in.t_ns, in.reader_id, std::move(epc).value(), in.antenna,
+                              in.rssi_dbm};
 }
 
-void toDds(const std::string& crane_id, const core::FixRecord& fix, monorail_RailFix& out) {
+void toDds(const std::string& crane_id, const navigation::FixRecord& fix, monorail_RailFix& out) {
   out = {};
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
   out.kind = fix.record.accepted ? monorail_FIX_ACCEPTED : monorail_FIX_REJECTED;
@@ -283,18 +287,18 @@ void toDds(const std::string& crane_id, const core::FixRecord& fix, monorail_Rai
   out.reacquired = fix.reacquired;
 }
 
-void toDds(const std::string& crane_id, const core::RfidEvent& event, monorail_RailFix& out) {
+void toDds(const std::string& crane_id, const navigation::RfidEvent& event, monorail_RailFix& out) {
   out = {};
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
-  out.kind = event.kind == core::RfidEvent::Kind::kMissedTag ? monorail_FIX_MISSED_TAG
-                                                             : monorail_FIX_UNKNOWN_TAG;
+  out.kind = event.kind == navigation::RfidEvent::Kind::kMissedTag ? monorail_FIX_MISSED_TAG
+                                                                   : monorail_FIX_UNKNOWN_TAG;
   static_cast<void>(copyKey(out.epc, sizeof out.epc, event.epc, "epc"));
   out.t_ns = out.applied_t_ns = event.t_ns;
   out.navigation_chainage_m = event.chainage_m;
 }
 
-void toDds(const std::string& crane_id, const core::FusedState& state, const PoseOrigin& origin,
-           monorail_FusedPose& out) {
+void toDds(const std::string& crane_id, const navigation::FusedState& state,
+           const PoseOrigin& origin, monorail_FusedPose& out) {
   out = {};
   out.run_id = origin.run_id;
   out.sequence_number = origin.sequence_number;
@@ -302,13 +306,13 @@ void toDds(const std::string& crane_id, const core::FusedState& state, const Pos
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
   out.t_ns = state.t_ns;
   switch (state.status) {
-    case core::NavigationStatus::kAligning:
+    case navigation::NavigationStatus::kAligning:
       out.status = monorail_POSE_ALIGNING;
       break;
-    case core::NavigationStatus::kNavigating:
+    case navigation::NavigationStatus::kNavigating:
       out.status = monorail_POSE_NAVIGATING;
       break;
-    case core::NavigationStatus::kIntegrityLost:
+    case navigation::NavigationStatus::kIntegrityLost:
       out.status = monorail_POSE_INTEGRITY_LOST;
       break;
   }
@@ -323,30 +327,30 @@ void toDds(const std::string& crane_id, const core::FusedState& state, const Pos
   copyQuaternion(state.q_nb, out.q_nb);
 }
 
-core::Result<core::FusedState> fromDds(const monorail_FusedPose& in) {
+navigation::Result<navigation::FusedState> fromDds(const monorail_FusedPose& in) {
   const std::string at = whereAt("FusedPose", in.crane_id, sizeof in.crane_id, in.t_ns);
   const double values[] = {
       in.chainage_m, in.speed_mps, in.sigma_chainage_m, in.sigma_speed_mps, in.lat_deg,
       in.lon_deg,    in.h_m};
   if (!allFinite(values) || in.sigma_chainage_m < 0.0 || in.sigma_speed_mps < 0.0) {
-    return core::Error{at + "a value is not finite, or a sigma is negative"};
+    return navigation::Error{at + "a value is not finite, or a sigma is negative"};
   }
   const auto q = unitQuaternion(in.q_nb, at);
   if (!q) return q.error();
-  core::FusedState state;
+  navigation::FusedState state;
   state.t_ns = in.t_ns;
   switch (in.status) {
     case monorail_POSE_ALIGNING:
-      state.status = core::NavigationStatus::kAligning;
+      state.status = navigation::NavigationStatus::kAligning;
       break;
     case monorail_POSE_NAVIGATING:
-      state.status = core::NavigationStatus::kNavigating;
+      state.status = navigation::NavigationStatus::kNavigating;
       break;
     case monorail_POSE_INTEGRITY_LOST:
-      state.status = core::NavigationStatus::kIntegrityLost;
+      state.status = navigation::NavigationStatus::kIntegrityLost;
       break;
     default:
-      return core::Error{at + "unknown status " + std::to_string(in.status)};
+      return navigation::Error{at + "unknown status " + std::to_string(in.status)};
   }
   state.standing_still = in.standing_still;
   state.chainage_m = in.chainage_m;
@@ -358,8 +362,9 @@ core::Result<core::FusedState> fromDds(const monorail_FusedPose& in) {
   return state;
 }
 
-core::Result<core::Success> toDds(const std::string& crane_id, const core::StopTarget& target,
-                                  monorail_StopTarget& out) {
+navigation::Result<navigation::Success> toDds(const std::string& crane_id,
+                                              const navigation::StopTarget& target,
+                                              monorail_StopTarget& out) {
   out = {};
   if (auto key = copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"); !key) {
     return key;
@@ -369,25 +374,25 @@ core::Result<core::Success> toDds(const std::string& crane_id, const core::StopT
   }
   out.chainage_m = target.chainage_m;
   out.tolerance_m = target.tolerance_m;
-  return core::Success{};
+  return navigation::Success{};
 }
 
-core::Result<core::StopTarget> fromDds(const monorail_StopTarget& in) {
+navigation::Result<navigation::StopTarget> fromDds(const monorail_StopTarget& in) {
   auto id = keyText(in.target_id, sizeof in.target_id, "target_id");
-  if (!id) return core::Error{"StopTarget: " + id.error().message};
+  if (!id) return navigation::Error{"StopTarget: " + id.error().message};
   const std::string at = "StopTarget '" + id.value() + "': ";
   if (!std::isfinite(in.chainage_m) || !std::isfinite(in.tolerance_m) || in.tolerance_m <= 0.0 ||
       in.tolerance_m > 10.0) {
-    return core::Error{at + "chainage not finite, or tolerance not in (0, 10] m"};
+    return navigation::Error{at + "chainage not finite, or tolerance not in (0, 10] m"};
   }
-  return core::StopTarget{std::move(id).value(), in.chainage_m, in.tolerance_m};
+  return navigation::StopTarget{std::move(id).value(), in.chainage_m, in.tolerance_m};
 }
 
-static_assert(static_cast<int>(core::StopPhase::kNoPose) == monorail_STOP_NO_POSE,
-              "core::StopPhase and the IDL's StopPhase list the phases in the same order");
+static_assert(static_cast<int>(navigation::StopPhase::kNoPose) == monorail_STOP_NO_POSE,
+              "navigation::StopPhase and the IDL's StopPhase list the phases in the same order");
 
-void toDds(const std::string& crane_id, const core::StopAdvisory& advisory, std::int64_t input_t_ns,
-           monorail_StopAdvisory& out) {
+void toDds(const std::string& crane_id, const navigation::StopAdvisory& advisory,
+           std::int64_t input_t_ns, monorail_StopAdvisory& out) {
   out = {};
   out.input_t_ns = input_t_ns;
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
@@ -404,22 +409,22 @@ void toDds(const std::string& crane_id, const core::StopAdvisory& advisory, std:
   out.next_tag_chainage_m = advisory.next_tag_chainage_m.value_or(0.0);
 }
 
-core::Result<core::StopAdvisory> fromDds(const monorail_StopAdvisory& in) {
+navigation::Result<navigation::StopAdvisory> fromDds(const monorail_StopAdvisory& in) {
   const std::string at = whereAt("StopAdvisory", in.crane_id, sizeof in.crane_id, in.t_ns);
   auto id = keyText(in.target_id, sizeof in.target_id, "target_id");
-  if (!id) return core::Error{at + id.error().message};
+  if (!id) return navigation::Error{at + id.error().message};
   const double values[] = {in.distance_to_go_m, in.advised_speed_mps, in.confidence,
                            in.next_tag_chainage_m};
   if (!allFinite(values) || std::abs(in.advised_speed_mps) > 10.0) {
-    return core::Error{at + "a value is not finite, or the speed is out of range"};
+    return navigation::Error{at + "a value is not finite, or the speed is out of range"};
   }
   if (in.phase < monorail_STOP_IDLE || in.phase > monorail_STOP_NO_POSE) {
-    return core::Error{at + "unknown phase " + std::to_string(in.phase)};
+    return navigation::Error{at + "unknown phase " + std::to_string(in.phase)};
   }
-  core::StopAdvisory advisory;
+  navigation::StopAdvisory advisory;
   advisory.t_ns = in.t_ns;
   advisory.target_id = std::move(id).value();
-  advisory.phase = static_cast<core::StopPhase>(in.phase);
+  advisory.phase = static_cast<navigation::StopPhase>(in.phase);
   advisory.distance_to_go_m = in.distance_to_go_m;
   advisory.advised_speed_mps = in.advised_speed_mps;
   advisory.confidence = in.confidence;

@@ -35,21 +35,22 @@ const char* toString(SampleKind kind) {
   return "?";
 }
 
-core::Result<SampleKind> sampleKindFromString(const std::string& text) {
+navigation::Result<SampleKind> sampleKindFromString(const std::string& text) {
   for (SampleKind kind : {SampleKind::kData, SampleKind::kDispose, SampleKind::kUnregister}) {
     if (text == toString(kind)) return kind;
   }
-  return core::Error{"sample kind '" + text + "': not data, dispose or unregister"};
+  return navigation::Error{"sample kind '" + text + "': not data, dispose or unregister"};
 }
 
-core::Result<std::vector<RawSample>> takeRaw(dds_entity_t reader, const char* topic_name) {
+navigation::Result<std::vector<RawSample>> takeRaw(dds_entity_t reader, const char* topic_name) {
   constexpr std::uint32_t kBatch = 64;
   std::vector<RawSample> taken;
   for (;;) {
     ddsi_serdata* samples[kBatch] = {};
     dds_sample_info_t infos[kBatch];
     const dds_return_t n = dds_takecdr(reader, samples, kBatch, infos, DDS_ANY_STATE);
-    if (n < 0) return core::Error{describe(std::string("taking ") + topic_name + " as CDR", n)};
+    if (n < 0)
+      return navigation::Error{describe(std::string("taking ") + topic_name + " as CDR", n)};
     for (dds_return_t i = 0; i < n; ++i) {
       RawSample sample;
       sample.cdr.resize(ddsi_serdata_size(samples[i]));

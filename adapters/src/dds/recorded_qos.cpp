@@ -11,29 +11,29 @@ std::string nanoseconds(dds_duration_t d) {
   return d == DDS_INFINITY ? "infinite" : std::to_string(d);
 }
 
-core::Result<dds_duration_t> durationOf(const std::map<std::string, std::string>& metadata,
-                                        const std::string& key) {
+navigation::Result<dds_duration_t> durationOf(const std::map<std::string, std::string>& metadata,
+                                              const std::string& key) {
   const auto it = metadata.find(key);
   if (it == metadata.end() || it->second == "infinite") return DDS_INFINITY;
   char* end = nullptr;
   const long long value = std::strtoll(it->second.c_str(), &end, 10);
   if (it->second.empty() || *end != '\0' || value < 0) {
-    return core::Error{"QoS " + key + " '" + it->second + "': not a duration in ns"};
+    return navigation::Error{"QoS " + key + " '" + it->second + "': not a duration in ns"};
   }
   return static_cast<dds_duration_t>(value);
 }
 
 template <typename Enum>
-core::Result<Enum> choiceOf(const std::map<std::string, std::string>& metadata,
-                            const std::string& key,
-                            std::initializer_list<std::pair<const char*, Enum>> choices,
-                            Enum fallback) {
+navigation::Result<Enum> choiceOf(const std::map<std::string, std::string>& metadata,
+                                  const std::string& key,
+                                  std::initializer_list<std::pair<const char*, Enum>> choices,
+                                  Enum fallback) {
   const auto it = metadata.find(key);
   if (it == metadata.end()) return fallback;
   for (const auto& [text, value] : choices) {
     if (it->second == text) return value;
   }
-  return core::Error{"QoS " + key + " '" + it->second + "': not one known"};
+  return navigation::Error{"QoS " + key + " '" + it->second + "': not one known"};
 }
 
 }  // namespace
@@ -84,7 +84,7 @@ std::map<std::string, std::string> qosToMetadata(const dds_qos_t* qos) {
   return m;
 }
 
-core::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& metadata) {
+navigation::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& metadata) {
   Qos qos;
   const auto reliability = choiceOf<dds_reliability_kind_t>(
       metadata, "reliability",
@@ -110,7 +110,7 @@ core::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& meta
        {"manual_by_topic", DDS_LIVELINESS_MANUAL_BY_TOPIC}},
       DDS_LIVELINESS_AUTOMATIC);
   const auto lease = durationOf(metadata, "lease_ns");
-  for (const core::Error* error :
+  for (const navigation::Error* error :
        {reliability ? nullptr : &reliability.error(), blocking ? nullptr : &blocking.error(),
         history ? nullptr : &history.error(), durability ? nullptr : &durability.error(),
         deadline ? nullptr : &deadline.error(), liveliness ? nullptr : &liveliness.error(),
@@ -122,7 +122,7 @@ core::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& meta
     depth = std::atoi(it->second.c_str());
   }
   if (history.value() == DDS_HISTORY_KEEP_LAST && depth < 1) {
-    return core::Error{"QoS history_depth: keep_last needs a depth of 1 or more"};
+    return navigation::Error{"QoS history_depth: keep_last needs a depth of 1 or more"};
   }
   dds_qset_reliability(qos.get(), reliability.value(),
                        blocking.value() == DDS_INFINITY ? DDS_SECS(10) : blocking.value());

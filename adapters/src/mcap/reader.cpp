@@ -25,13 +25,13 @@ namespace {
 /// The file's bytes, mapped read-only.
 class MappedFile {
  public:
-  static core::Result<std::unique_ptr<MappedFile>> open(const std::string& path) {
+  static navigation::Result<std::unique_ptr<MappedFile>> open(const std::string& path) {
     const int fd = ::open(path.c_str(), O_RDONLY);
-    if (fd < 0) return core::Error{"cannot open " + path + ": " + std::strerror(errno)};
+    if (fd < 0) return navigation::Error{"cannot open " + path + ": " + std::strerror(errno)};
     struct stat st {};
     if (::fstat(fd, &st) != 0) {
       ::close(fd);
-      return core::Error{"cannot stat " + path + ": " + std::strerror(errno)};
+      return navigation::Error{"cannot stat " + path + ": " + std::strerror(errno)};
     }
     std::unique_ptr<MappedFile> file(new MappedFile());
     file->size_ = static_cast<std::size_t>(st.st_size);
@@ -39,7 +39,7 @@ class MappedFile {
       void* data = ::mmap(nullptr, file->size_, PROT_READ, MAP_PRIVATE, fd, 0);
       if (data == MAP_FAILED) {
         ::close(fd);
-        return core::Error{"cannot map " + path + ": " + std::strerror(errno)};
+        return navigation::Error{"cannot map " + path + ": " + std::strerror(errno)};
       }
       file->data_ = static_cast<const std::uint8_t*>(data);
     }
@@ -348,19 +348,19 @@ class FileReader {
 
 }  // namespace
 
-core::Result<ReadSummary> read(const std::string& path, const Visitor& visitor) {
+navigation::Result<ReadSummary> read(const std::string& path, const Visitor& visitor) {
   auto file = MappedFile::open(path);
   if (!file) return file.error();
   const auto bytes = file.value()->bytes();
   if (bytes.size() < sizeof(detail::kMagic) ||
       std::memcmp(bytes.data(), detail::kMagic, sizeof(detail::kMagic)) != 0) {
-    return core::Error{path + ": offset 0: not an MCAP file (it does not start with the MCAP " +
-                       "magic)"};
+    return navigation::Error{
+        path + ": offset 0: not an MCAP file (it does not start with the MCAP " + "magic)"};
   }
   return FileReader(bytes, visitor).read();
 }
 
-core::Result<Contents> readAll(const std::string& path) {
+navigation::Result<Contents> readAll(const std::string& path) {
   Contents contents;
   Visitor visitor;
   visitor.on_schema = [&](const Schema& s) { contents.schemas[s.id] = s; };

@@ -46,10 +46,10 @@ std::string systemError(const std::string& what, const std::string& path) {
 
 }  // namespace
 
-core::Result<std::unique_ptr<Writer>> Writer::open(const std::string& path,
-                                                   const WriterOptions& options) {
+navigation::Result<std::unique_ptr<Writer>> Writer::open(const std::string& path,
+                                                         const WriterOptions& options) {
   std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) return core::Error{systemError("cannot create", path)};
+  if (file == nullptr) return navigation::Error{systemError("cannot create", path)};
   std::unique_ptr<Writer> writer(new Writer(file, path, options));
   std::vector<std::uint8_t> start(std::begin(detail::kMagic), std::end(detail::kMagic));
   Encoder e(start);
@@ -68,18 +68,19 @@ Writer::~Writer() {
   if (!finished_) static_cast<void>(finish());
 }
 
-core::Result<core::Success> Writer::writeOut(const std::vector<std::uint8_t>& bytes) {
+navigation::Result<navigation::Success> Writer::writeOut(const std::vector<std::uint8_t>& bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
-    return core::Error{systemError("cannot write", path_)};
+    return navigation::Error{systemError("cannot write", path_)};
   }
   file_offset_ += bytes.size();
   data_crc_ = detail::crc32(data_crc_, bytes);
-  return core::Success{};
+  return navigation::Success{};
 }
 
-core::Result<std::uint16_t> Writer::addSchema(const std::string& name, const std::string& encoding,
-                                              const std::string& data) {
-  if (schemas_.size() >= 0xFFFE) return core::Error{path_ + ": too many schemas"};
+navigation::Result<std::uint16_t> Writer::addSchema(const std::string& name,
+                                                    const std::string& encoding,
+                                                    const std::string& data) {
+  if (schemas_.size() >= 0xFFFE) return navigation::Error{path_ + ": too many schemas"};
   Schema schema{static_cast<std::uint16_t>(schemas_.size() + 1), name, encoding, data};
   std::vector<std::uint8_t> bytes;
   Encoder e(bytes);
@@ -89,14 +90,14 @@ core::Result<std::uint16_t> Writer::addSchema(const std::string& name, const std
   return schemas_.back().id;
 }
 
-core::Result<std::uint16_t> Writer::addChannel(std::uint16_t schema_id, const std::string& topic,
-                                               const std::string& message_encoding,
-                                               const std::map<std::string, std::string>& metadata) {
+navigation::Result<std::uint16_t> Writer::addChannel(
+    std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+    const std::map<std::string, std::string>& metadata) {
   if (schema_id == 0 || schema_id > schemas_.size()) {
-    return core::Error{path_ + ": channel '" + topic + "' names schema " +
-                       std::to_string(schema_id) + ", which was not added"};
+    return navigation::Error{path_ + ": channel '" + topic + "' names schema " +
+                             std::to_string(schema_id) + ", which was not added"};
   }
-  if (channels_.size() >= 0xFFFF) return core::Error{path_ + ": too many channels"};
+  if (channels_.size() >= 0xFFFF) return navigation::Error{path_ + ": too many channels"};
   Channel channel{static_cast<std::uint16_t>(channels_.size()), schema_id, topic, message_encoding,
                   metadata};
   std::vector<std::uint8_t> bytes;
@@ -107,12 +108,13 @@ core::Result<std::uint16_t> Writer::addChannel(std::uint16_t schema_id, const st
   return channels_.back().id;
 }
 
-core::Result<core::Success> Writer::write(std::uint16_t channel_id, std::uint64_t log_time_ns,
-                                          std::uint64_t publish_time_ns,
-                                          std::span<const std::uint8_t> data) {
+navigation::Result<navigation::Success> Writer::write(std::uint16_t channel_id,
+                                                      std::uint64_t log_time_ns,
+                                                      std::uint64_t publish_time_ns,
+                                                      std::span<const std::uint8_t> data) {
   if (channel_id >= channels_.size()) {
-    return core::Error{path_ + ": a message of channel " + std::to_string(channel_id) +
-                       ", which was not added"};
+    return navigation::Error{path_ + ": a message of channel " + std::to_string(channel_id) +
+                             ", which was not added"};
   }
   if (chunk_.empty() || log_time_ns < chunk_start_ns_) chunk_start_ns_ = log_time_ns;
   if (chunk_.empty() || log_time_ns > chunk_end_ns_) chunk_end_ns_ = log_time_ns;
@@ -130,10 +132,10 @@ core::Result<core::Success> Writer::write(std::uint16_t channel_id, std::uint64_
   ++message_count_;
   ++channel_counts_[channel_id];
   if (chunk_.size() >= options_.chunk_bytes) return closeChunk();
-  return core::Success{};
+  return navigation::Success{};
 }
 
-core::Result<core::Success> Writer::addAttachment(const Attachment& attachment) {
+navigation::Result<navigation::Success> Writer::addAttachment(const Attachment& attachment) {
   std::vector<std::uint8_t> bytes;
   Encoder e(bytes);
   const std::size_t at = e.beginRecord(detail::kAttachment);
@@ -151,7 +153,7 @@ core::Result<core::Success> Writer::addAttachment(const Attachment& attachment) 
   return writeOut(bytes);
 }
 
-core::Result<core::Success> Writer::writeChunkRecord() {
+navigation::Result<navigation::Success> Writer::writeChunkRecord() {
   std::vector<std::uint8_t> compressed;
   std::string compression;
   if (options_.compression == Compression::kZstd) {
@@ -161,7 +163,7 @@ core::Result<core::Success> Writer::writeChunkRecord() {
     const std::size_t n =
         ZSTD_compress(compressed.data(), compressed.size(), chunk_.data(), chunk_.size(), 3);
     if (ZSTD_isError(n)) {
-      return core::Error{path_ + ": zstd: " + ZSTD_getErrorName(n)};
+      return navigation::Error{path_ + ": zstd: " + ZSTD_getErrorName(n)};
     }
     compressed.resize(n);
   }
@@ -197,21 +199,21 @@ core::Result<core::Success> Writer::writeChunkRecord() {
   chunk_indexes_.push_back(std::move(index));
   chunk_.clear();
   chunk_index_.clear();
-  return core::Success{};
+  return navigation::Success{};
 }
 
-core::Result<core::Success> Writer::closeChunk() {
-  if (chunk_.empty()) return core::Success{};
+navigation::Result<navigation::Success> Writer::closeChunk() {
+  if (chunk_.empty()) return navigation::Success{};
   if (auto written = writeChunkRecord(); !written) return written;
-  if (std::fflush(file_) != 0) return core::Error{systemError("cannot flush", path_)};
+  if (std::fflush(file_) != 0) return navigation::Error{systemError("cannot flush", path_)};
   if (options_.sync_chunks && ::fdatasync(fileno(file_)) != 0) {
-    return core::Error{systemError("cannot sync", path_)};
+    return navigation::Error{systemError("cannot sync", path_)};
   }
-  return core::Success{};
+  return navigation::Success{};
 }
 
-core::Result<core::Success> Writer::finish() {
-  if (finished_) return core::Success{};
+navigation::Result<navigation::Success> Writer::finish() {
+  if (finished_) return navigation::Success{};
   finished_ = true;
   auto closed = closeChunk();
   std::vector<std::uint8_t> end;
@@ -310,8 +312,8 @@ core::Result<core::Success> Writer::finish() {
   const bool file_closed = std::fclose(file_) == 0;
   if (!closed) return closed;
   if (!written) return written;
-  if (!flushed || !file_closed) return core::Error{systemError("cannot close", path_)};
-  return core::Success{};
+  if (!flushed || !file_closed) return navigation::Error{systemError("cannot close", path_)};
+  return navigation::Success{};
 }
 
 }  // namespace monorail::mcap

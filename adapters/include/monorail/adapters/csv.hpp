@@ -11,7 +11,7 @@
 #include <string_view>
 #include <utility>
 
-#include "monorail/core/result.hpp"
+#include "monorail/navigation/result.hpp"
 
 namespace monorail::adapters {
 
@@ -25,9 +25,10 @@ std::optional<double> parseFiniteDouble(std::string_view field);
 
 /// Parses a record of exactly values.size() finite numbers into `values`. On failure the error
 /// starts with `where` ("file:line") and names the column, by `names` when given.
-core::Result<core::Success> parseNumericRecord(std::string_view line, std::span<double> values,
-                                               std::span<const char* const> names,
-                                               const std::string& where);
+navigation::Result<navigation::Success> parseNumericRecord(std::string_view line,
+                                                           std::span<double> values,
+                                                           std::span<const char* const> names,
+                                                           const std::string& where);
 
 /// Whether the field is an EPC: hexadecimal digits in whole 16-bit words (96-bit: 24 digits).
 bool isEpc(std::string_view field);
@@ -47,15 +48,15 @@ void appendSecondsFromNanoseconds(std::string& out, long long t_ns);
 /// A buffered file of text rows whose close() reports whether everything reached the disk.
 class CsvFileWriter {
  public:
-  static core::Result<std::unique_ptr<CsvFileWriter>> create(const std::string& path,
-                                                             const std::string& header);
+  static navigation::Result<std::unique_ptr<CsvFileWriter>> create(const std::string& path,
+                                                                   const std::string& header);
   ~CsvFileWriter();
   CsvFileWriter(const CsvFileWriter&) = delete;
   CsvFileWriter& operator=(const CsvFileWriter&) = delete;
   std::string& row() { return buffer_; }
   /// Ends the row and writes the buffer out when it is large.
   void endRow();
-  core::Result<core::Success> close();
+  navigation::Result<navigation::Success> close();
 
  private:
   CsvFileWriter(std::string path, std::FILE* file) : path_(std::move(path)), file_(file) {}

@@ -7,8 +7,8 @@
 
 #include "monorail/adapters/csv.hpp"
 #include "monorail/adapters/line_reader.hpp"
-#include "monorail/core/imu_sample.hpp"
-#include "monorail/core/result.hpp"
+#include "monorail/navigation/imu_sample.hpp"
+#include "monorail/navigation/result.hpp"
 
 namespace monorail::adapters {
 
@@ -17,10 +17,10 @@ inline constexpr const char* kImuCsvHeader = "t,dtheta_x,dtheta_y,dtheta_z,dv_x,
 class ImuCsvReader {
  public:
   /// Opens the file and checks its header.
-  static core::Result<ImuCsvReader> open(const std::string& path);
+  static navigation::Result<ImuCsvReader> open(const std::string& path);
 
   /// The next sample, nullopt at the end of the file, or an error naming file, line and field.
-  core::Result<std::optional<core::ImuSample>> next();
+  navigation::Result<std::optional<navigation::ImuSample>> next();
   /// "file:line" of the record last read, for messages about it.
   std::string where() const;
 
@@ -31,10 +31,10 @@ class ImuCsvReader {
 
 class ImuCsvWriter {
  public:
-  static core::Result<ImuCsvWriter> create(const std::string& path);
-  void write(const core::ImuSample& sample);
+  static navigation::Result<ImuCsvWriter> create(const std::string& path);
+  void write(const navigation::ImuSample& sample);
   /// Flushes and closes; reports a failed write.
-  core::Result<core::Success> close() { return file_->close(); }
+  navigation::Result<navigation::Success> close() { return file_->close(); }
 
  private:
   explicit ImuCsvWriter(std::unique_ptr<CsvFileWriter> file) : file_(std::move(file)) {}

@@ -6,13 +6,13 @@
 #include <string>
 #include <string_view>
 
-#include "monorail/core/result.hpp"
+#include "monorail/navigation/result.hpp"
 
 namespace monorail::adapters {
 
 class LineReader {
  public:
-  static core::Result<LineReader> open(const std::string& path);
+  static navigation::Result<LineReader> open(const std::string& path);
 
   /// The next line without its end-of-line characters; nullopt-like false at the end.
   /// A read error is reported by error() afterwards.

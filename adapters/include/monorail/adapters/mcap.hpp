@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "monorail/core/result.hpp"
+#include "monorail/navigation/result.hpp"
 
 namespace monorail::mcap {
 
@@ -67,30 +67,30 @@ struct WriterOptions {
 /// Writes one MCAP file. Not thread safe; the recorder's one thread owns it.
 class Writer {
  public:
-  static core::Result<std::unique_ptr<Writer>> open(const std::string& path,
-                                                    const WriterOptions& options);
+  static navigation::Result<std::unique_ptr<Writer>> open(const std::string& path,
+                                                          const WriterOptions& options);
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
   /// Adds a schema (written at once, outside the chunks); returns its id.
-  core::Result<std::uint16_t> addSchema(const std::string& name, const std::string& encoding,
-                                        const std::string& data);
+  navigation::Result<std::uint16_t> addSchema(const std::string& name, const std::string& encoding,
+                                              const std::string& data);
   /// Adds a channel of a schema added before; returns its id.
-  core::Result<std::uint16_t> addChannel(std::uint16_t schema_id, const std::string& topic,
-                                         const std::string& message_encoding,
-                                         const std::map<std::string, std::string>& metadata);
+  navigation::Result<std::uint16_t> addChannel(std::uint16_t schema_id, const std::string& topic,
+                                               const std::string& message_encoding,
+                                               const std::map<std::string, std::string>& metadata);
   /// Appends a message to the open chunk; closes the chunk when it is full. The sequence is
   /// the channel's next.
-  core::Result<core::Success> write(std::uint16_t channel_id, std::uint64_t log_time_ns,
-                                    std::uint64_t publish_time_ns,
-                                    std::span<const std::uint8_t> data);
+  navigation::Result<navigation::Success> write(std::uint16_t channel_id, std::uint64_t log_time_ns,
+                                                std::uint64_t publish_time_ns,
+                                                std::span<const std::uint8_t> data);
   /// Writes an attachment at once, outside the chunks.
-  core::Result<core::Success> addAttachment(const Attachment& attachment);
+  navigation::Result<navigation::Success> addAttachment(const Attachment& attachment);
   /// Writes out the open chunk, if it has messages, and flushes it to the disk.
-  core::Result<core::Success> closeChunk();
+  navigation::Result<navigation::Success> closeChunk();
   /// Closes the chunk, writes the summary and footer, closes the file. Once.
-  core::Result<core::Success> finish();
+  navigation::Result<navigation::Success> finish();
 
   std::uint64_t messages() const { return message_count_; }
   std::uint64_t bytesWritten() const { return file_offset_; }
@@ -99,8 +99,8 @@ class Writer {
 
  private:
   Writer(std::FILE* file, std::string path, const WriterOptions& options);
-  core::Result<core::Success> writeOut(const std::vector<std::uint8_t>& bytes);
-  core::Result<core::Success> writeChunkRecord();
+  navigation::Result<navigation::Success> writeOut(const std::vector<std::uint8_t>& bytes);
+  navigation::Result<navigation::Success> writeChunkRecord();
 
   struct ChunkIndexEntry {
     std::uint64_t start_ns, end_ns, offset, length, compressed_size, uncompressed_size;
@@ -156,7 +156,7 @@ struct ReadSummary {
 /// Reads `path` from start to end, checking every length and CRC. A damaged chunk is left out
 /// and reading goes on at the next intact one; a file cut short gives all it holds. Fails only
 /// where the file cannot be opened or is not MCAP at all.
-core::Result<ReadSummary> read(const std::string& path, const Visitor& visitor);
+navigation::Result<ReadSummary> read(const std::string& path, const Visitor& visitor);
 
 /// A whole capture in memory: what replay, reprocessing and reports work on.
 struct Contents {
@@ -166,7 +166,7 @@ struct Contents {
   std::vector<Attachment> attachments;
   ReadSummary summary;
 };
-core::Result<Contents> readAll(const std::string& path);
+navigation::Result<Contents> readAll(const std::string& path);
 
 /// "FILE: offset N: what" for each problem, one a line.
 std::string describe(const std::string& path, const std::vector<Problem>& problems);

@@ -10,8 +10,8 @@
 
 #include "monorail/adapters/csv.hpp"
 #include "monorail/adapters/line_reader.hpp"
-#include "monorail/core/result.hpp"
-#include "monorail/core/strapdown.hpp"
+#include "monorail/navigation/result.hpp"
+#include "monorail/navigation/strapdown.hpp"
 
 namespace monorail::adapters {
 
@@ -23,15 +23,15 @@ inline constexpr const char* kTruthCsvHeader =
 
 class NavCsvWriter {
  public:
-  static core::Result<NavCsvWriter> createEarth(const std::string& path);
-  static core::Result<NavCsvWriter> createInertial(const std::string& path);
+  static navigation::Result<NavCsvWriter> createEarth(const std::string& path);
+  static navigation::Result<NavCsvWriter> createInertial(const std::string& path);
 
-  void write(const core::EarthNavState& state);
-  void write(const core::InertialNavState& state);
-  core::Result<core::Success> close() { return file_->close(); }
+  void write(const navigation::EarthNavState& state);
+  void write(const navigation::InertialNavState& state);
+  navigation::Result<navigation::Success> close() { return file_->close(); }
 
  private:
-  static core::Result<NavCsvWriter> create(const std::string& path, const char* header);
+  static navigation::Result<NavCsvWriter> create(const std::string& path, const char* header);
   explicit NavCsvWriter(std::unique_ptr<CsvFileWriter> file) : file_(std::move(file)) {}
   std::unique_ptr<CsvFileWriter> file_;
 };
@@ -49,10 +49,10 @@ class NavCsvReader {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
   };
 
-  static core::Result<NavCsvReader> open(const std::string& path);
+  static navigation::Result<NavCsvReader> open(const std::string& path);
   Frame frame() const { return frame_; }
   /// The next row, nullopt at the end, or an error naming file, line and column.
-  core::Result<std::optional<Row>> next();
+  navigation::Result<std::optional<Row>> next();
 
  private:
   NavCsvReader(LineReader lines, Frame frame, bool truth)

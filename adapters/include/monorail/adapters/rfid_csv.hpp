@@ -5,8 +5,8 @@
 #include <string>
 
 #include "monorail/adapters/line_reader.hpp"
-#include "monorail/core/result.hpp"
-#include "monorail/core/rfid_model.hpp"
+#include "monorail/navigation/result.hpp"
+#include "monorail/navigation/rfid_read.hpp"
 
 namespace monorail::adapters {
 
@@ -15,10 +15,10 @@ inline constexpr const char* kRfidCsvHeader = "t,reader_id,epc,antenna,rssi_dbm"
 class RfidCsvReader {
  public:
   /// Opens the file and checks its header.
-  static core::Result<RfidCsvReader> open(const std::string& path);
+  static navigation::Result<RfidCsvReader> open(const std::string& path);
   /// The next read, nullopt at the end, or an error naming file, line and field: a bad number,
   /// a bad EPC, or a time before the read above.
-  core::Result<std::optional<core::RfidRead>> next();
+  navigation::Result<std::optional<navigation::RfidRead>> next();
   std::string where() const;
 
  private:

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "monorail/core/result.hpp"
-#include "monorail/core/track_map.hpp"
+#include "monorail/navigation/result.hpp"
+#include "monorail/navigation/track_map.hpp"
 
 namespace monorail::adapters {
 
@@ -15,14 +15,14 @@ inline constexpr const char* kTagsCsvHeader = "epc,chainage_m";
 inline constexpr const char* kTagsWithSigmaCsvHeader = "epc,chainage_m,sigma_m";
 
 /// Loads both files; tags without a sigma column get `default_sigma_m`.
-core::Result<core::TrackMap> loadTrackMap(const std::string& track_path,
-                                          const std::string& tags_path,
-                                          double default_sigma_m = 0.01);
+navigation::Result<navigation::TrackMap> loadTrackMap(const std::string& track_path,
+                                                      const std::string& tags_path,
+                                                      double default_sigma_m = 0.01);
 
 /// Writes both files, the tags with their sigma, so that loading them gives the same map.
-core::Result<core::Success> writeTrackMap(const std::string& track_path,
-                                          const std::string& tags_path,
-                                          const std::vector<core::TrackVertex>& vertices,
-                                          const std::vector<core::SurveyedTag>& tags);
+navigation::Result<navigation::Success> writeTrackMap(
+    const std::string& track_path, const std::string& tags_path,
+    const std::vector<navigation::TrackVertex>& vertices,
+    const std::vector<navigation::SurveyedTag>& tags);
 
 }  // namespace monorail::adapters

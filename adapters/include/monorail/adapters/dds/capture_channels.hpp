@@ -20,7 +20,7 @@ inline std::string ddsTopicOf(const mcap::Channel& channel) {
 inline std::string partitionOf(const mcap::Channel& channel) {
   return metadataOf(channel, "partition");
 }
-inline core::Result<SampleKind> sampleKindOf(const mcap::Channel& channel) {
+inline navigation::Result<SampleKind> sampleKindOf(const mcap::Channel& channel) {
   return sampleKindFromString(metadataOf(channel, "monorail.sample", "data"));
 }
 

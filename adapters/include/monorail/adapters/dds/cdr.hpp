@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "monorail/adapters/dds/topics.hpp"
-#include "monorail/core/result.hpp"
+#include "monorail/navigation/result.hpp"
 
 namespace monorail::dds {
 
 /// Decodes into `sample` (zeroed first); afterwards freeDecoded releases what it allocated.
-core::Result<core::Success> decodeCdr(std::span<const std::uint8_t> cdr,
-                                      const dds_topic_descriptor_t& descriptor, void* sample);
+navigation::Result<navigation::Success> decodeCdr(std::span<const std::uint8_t> cdr,
+                                                  const dds_topic_descriptor_t& descriptor,
+                                                  void* sample);
 void freeDecoded(void* sample, const dds_topic_descriptor_t& descriptor);
 /// XCDR1, little endian, as Cyclone's writers send the project's @final types.
 std::vector<std::uint8_t> encodeCdr(const void* sample, const dds_topic_descriptor_t& descriptor);
@@ -41,7 +42,7 @@ class Decoded {
 };
 
 template <typename T>
-core::Result<Decoded<T>> decode(std::span<const std::uint8_t> cdr) {
+navigation::Result<Decoded<T>> decode(std::span<const std::uint8_t> cdr) {
   Decoded<T> decoded;
   auto done = decodeCdr(cdr, *TopicTraits<T>::descriptor(), decoded.get());
   if (!done) return done.error();

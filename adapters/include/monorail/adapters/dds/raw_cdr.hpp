@@ -14,7 +14,7 @@
 
 #include "monorail/adapters/dds/entity.hpp"
 #include "monorail/adapters/dds/topics.hpp"
-#include "monorail/core/result.hpp"
+#include "monorail/navigation/result.hpp"
 
 struct ddsi_sertype;
 struct ddsi_serdata;
@@ -24,7 +24,7 @@ namespace monorail::dds {
 /// What a recorded sample is: data, or the key of an instance disposed or unregistered.
 enum class SampleKind { kData, kDispose, kUnregister };
 const char* toString(SampleKind kind);
-core::Result<SampleKind> sampleKindFromString(const std::string& text);
+navigation::Result<SampleKind> sampleKindFromString(const std::string& text);
 
 /// One sample taken as CDR: its bytes (with the 4-byte encapsulation header) and info.
 struct RawSample {
@@ -35,7 +35,7 @@ struct RawSample {
 };
 
 /// Takes every sample the reader holds, as CDR, in the order taken.
-core::Result<std::vector<RawSample>> takeRaw(dds_entity_t reader, const char* topic_name);
+navigation::Result<std::vector<RawSample>> takeRaw(dds_entity_t reader, const char* topic_name);
 
 /// A topic whose type is recorded CDR of the named type. Its key is the type's leading
 /// `key_strings` bounded strings (crane_id, and target_id or service where the IDL says so):
@@ -73,7 +73,7 @@ namespace monorail::dds {
 /// durability, deadline and liveliness (times in ns, "infinite" for none).
 std::map<std::string, std::string> qosToMetadata(const dds_qos_t* qos);
 /// The QoS written by qosToMetadata, back; an error names the key and value it cannot take.
-core::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& metadata);
+navigation::Result<Qos> qosFromMetadata(const std::map<std::string, std::string>& metadata);
 
 /// One of the project's topics, for code that handles them all alike (record, replay).
 struct TopicInfo {

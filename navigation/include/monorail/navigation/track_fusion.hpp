@@ -1,0 +1,121 @@
+#pragma once
+// The fusion half of the track navigation, as the RFID fusion service runs it: the 15-state
+// error filter propagated with each strapdown update (inertial_navigator.hpp), updated with
+// the rail's constraints (the cab hangs below the rail and moves only along it), zero-velocity
+// updates when the crane stands and fixes from the tags it passes, and fed back as a corrected
+// state and calibration that the strapdown takes before its next update.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "monorail/navigation/alignment.hpp"
+#include "monorail/navigation/inertial_navigator.hpp"
+#include "monorail/navigation/rfid_pass.hpp"
+#include "monorail/navigation/strapdown.hpp"
+#include "monorail/navigation/track_filter.hpp"
+#include "monorail/navigation/track_map.hpp"
+#include "monorail/navigation/track_navigator_config.hpp"
+
+namespace monorail::navigation {
+
+enum class NavigationStatus {
+  kAligning,       ///< standing, learning attitude and biases; no solution yet
+  kNavigating,     ///< the fused solution, its sigma honest
+  kIntegrityLost,  ///< consecutive fixes disagreed with it: do not trust the chainage
+};
+const char* toString(NavigationStatus status);
+
+/// The fused solution after one strapdown update.
+struct FusedState {
+  std::int64_t t_ns = 0;
+  NavigationStatus status = NavigationStatus::kAligning;
+  bool standing_still = false;
+  double chainage_m = 0.0;
+  double speed_mps = 0.0;  ///< along the rail, positive towards increasing chainage
+  double sigma_chainage_m = 0.0;
+  double sigma_speed_mps = 0.0;
+  Geodetic position;
+  Eigen::Vector3d v_n = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
+};
+
+/// One tag fix as the filter judged it.
+struct FixRecord {
+  RfidFix fix;
+  std::int64_t applied_t_ns = 0;  ///< when the filter took it (after the burst closed)
+  MeasurementRecord<1> record;
+  bool reacquired = false;  ///< taken after a loss of integrity, agreeing with the fix before
+};
+
+/// What the strapdown takes back after an update.
+struct NavigationCorrection {
+  EarthNavState state;
+  ImuCalibration calibration;
+};
+
+class TrackFusion {
+ public:
+  /// `map` must outlive the fusion; `config` must be valid.
+  TrackFusion(const TrackMap& map, const TrackNavigatorConfig& config);
+
+  /// Starts, or starts again after the strapdown aligned anew, with the crane standing at
+  /// `chainage_m`, known to `sigma_m`: attitude, velocity and biases keep what the alignment
+  /// found, the position is moved onto the rail there. Reads not yet taken and passes under
+  /// way are dropped: they were timed by the solution before.
+  NavigationCorrection start(const AlignmentResult& alignment, std::int64_t sample_period_ns,
+                             double chainage_m, double sigma_m);
+  bool started() const { return filter_.has_value(); }
+  /// One strapdown update, after start.
+  NavigationCorrection update(const InertialUpdate& update);
+  /// One RFID read, in any order against the updates: it is taken at the first update at or
+  /// after its time, so the result does not depend on when it arrived. Reads before the
+  /// start are dropped: there is no chainage yet to time a pass by.
+  void addRead(const RfidRead& read);
+
+  const FusedState& latest() const { return latest_; }
+  std::vector<FixRecord> takeFixRecords();
+  std::vector<RfidEvent> takeRfidEvents();
+
+ private:
+  struct CorrectionMark {
+    std::int64_t t_ns;
+    double along_track_m;  ///< sum of the along-track corrections fed back until t_ns
+  };
+  struct VelocityChange {
+    std::int64_t t_ns;
+    Eigen::Vector3d dv_n;  ///< what the IMU measured over one update, gravity taken out
+    double dt_s;
+  };
+  void takeReadsUntil(std::int64_t t_ns);
+  void noteVelocityChange(const InertialUpdate& update);
+  /// The IMU's mean acceleration over the last still_window_s, from its specific force.
+  double windowAcceleration_mps2() const;
+  bool standingStill(double speed_mps, double stillness) const;
+  /// `projection` is of `state`: the map's search runs once per update before the feedback.
+  void applyRailConstraints(const EarthNavState& state, const TrackProjection& projection);
+  void applyFix(const RfidFix& fix, const EarthNavState& state);
+  FusedState fusedState(const EarthNavState& state, bool standing_still) const;
+  double chainageAt(std::int64_t t_ns) const;
+
+  const TrackMap& map_;
+  TrackNavigatorConfig config_;
+  RfidPassDetector passes_;
+  std::optional<TrackFilter> filter_;
+  ImuCalibration calibration_;
+  std::int64_t last_constraint_ns_ = 0;
+  FusedState latest_;
+  std::vector<RfidRead> pending_reads_;  ///< by time, not yet taken
+  double along_track_correction_m_ = 0.0;
+  std::deque<CorrectionMark> corrections_;
+  std::deque<VelocityChange> velocity_changes_;
+  int consecutive_rejections_ = 0;
+  bool integrity_lost_ = false;
+  std::optional<FixRecord> last_rejected_;
+  std::vector<FixRecord> fix_records_;
+};
+
+}  // namespace monorail::navigation

@@ -1,0 +1,79 @@
+#pragma once
+// The surveyed track as the navigation knows it: the rail's centre line as vertices with their
+// chainage, and the RFID tags with theirs. It answers where a position lies along the rail
+// (chainage, cross-track and vertical offsets) and how the rail runs at a chainage.
+#include <Eigen/Core>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "monorail/navigation/earth.hpp"
+#include "monorail/navigation/result.hpp"
+
+namespace monorail::navigation {
+
+struct TrackVertex {
+  double chainage_m = 0.0;
+  Geodetic position;
+};
+
+struct SurveyedTag {
+  std::string epc;
+  double chainage_m = 0.0;
+  double sigma_m = 0.01;  ///< 1 sigma of the survey
+};
+
+/// Where a position lies against the rail.
+struct TrackProjection {
+  double chainage_m = 0.0;
+  double cross_track_m = 0.0;  ///< left of the rail positive
+  double vertical_m = 0.0;     ///< above the rail positive
+};
+
+class TrackMap {
+ public:
+  /// Checks the survey: two vertices at least, chainage strictly increasing, every step of
+  /// chainage matching the distance between its vertices (else a gap or a wrong vertex), tags
+  /// with distinct EPCs on the track and a positive sigma. The error names the record by index
+  /// ("vertex 12: ...", "tag 3: ...").
+  static Result<TrackMap> build(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> tags);
+
+  TrackProjection project(const Geodetic& position) const;
+  /// Unit tangent of the rail (direction of increasing chainage) in the local ENU frame of the
+  /// first vertex; grade (rise over run); horizontal curvature (left positive), 1/m.
+  Eigen::Vector3d tangent(double chainage_m) const;
+  /// The tangent's yaw, counter-clockwise from East in the same frame.
+  double yaw_rad(double chainage_m) const;
+  double grade(double chainage_m) const;
+  double curvature_per_m(double chainage_m) const;
+  /// The point of the rail at a chainage, or a point offset from it across (left positive)
+  /// and perpendicular to the rail (up positive).
+  Geodetic position(double chainage_m, double left_m = 0.0, double up_m = 0.0) const;
+  /// The rail's frame at a chainage, columns along, left and up, in the local ENU frame of the
+  /// first vertex; the offsets of `project` are taken along its left and up.
+  Eigen::Matrix3d railFrame(double chainage_m) const;
+
+  double startChainage_m() const { return vertices_.front().chainage_m; }
+  double endChainage_m() const { return vertices_.back().chainage_m; }
+  const std::vector<SurveyedTag>& tags() const { return tags_; }
+  /// The tag with this EPC, or null for an unknown one.
+  const SurveyedTag* findTag(const std::string& epc) const;
+
+ private:
+  TrackMap(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> tags);
+  std::size_t segmentAt(double chainage_m) const;
+  /// Heading of segment k in the horizontal plane, CCW from East.
+  double segmentHeading(std::size_t k) const;
+
+  std::vector<TrackVertex> vertices_;
+  std::vector<SurveyedTag> tags_;
+  std::unordered_map<std::string, std::size_t> tag_index_;
+  LocalFrame frame_;
+  std::vector<Eigen::Vector3d> points_enu_;  ///< the vertices in the local frame
+  /// Per segment, the sphere around it (centre, radius): a bound that spares project() the
+  /// segments that cannot be the nearest.
+  std::vector<Eigen::Vector3d> segment_centres_enu_;
+  std::vector<double> segment_radii_m_;
+};
+
+}  // namespace monorail::navigation

@@ -1,0 +1,397 @@
+// monorail report: what the navigation believed, from a capture, for the engineer who asks why
+// a crane parked where it did. Per crane: PNG plots drawn by gnuplot from tab-separated series
+// (kept beside them, for other tools), and a Markdown summary of the stops, errors, gaps and
+// rejected samples of every crane.
+#include <Eigen/Geometry>  // the cross products of the compensation
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "commands.hpp"
+#include "monorail/adapters/dds/capture_channels.hpp"
+#include "monorail/adapters/dds/cdr.hpp"
+#include "monorail/navigation/coning_sculling.hpp"
+
+namespace monorail::tool {
+
+namespace {
+
+constexpr double kNs = 1e-9;
+
+/// One crane's series, in the order received.
+struct CraneSeries {
+  std::int64_t t0_ns = 0;  ///< the first sample's time: plots start at 0 s
+  bool has_t0 = false;
+  std::vector<monorail_FusedPose> poses;
+  std::vector<monorail_CraneTruth> truth;
+  std::vector<monorail_RailFix> fixes;
+  std::vector<monorail_StopAdvisory> advisories;
+  std::vector<monorail_StopTarget> targets;
+  std::map<std::string, monorail_ServiceStatus> last_status;  ///< by service
+  /// Per pair of IMU samples, the paper's two-sample corrections: t, |coning|, |sculling|.
+  std::vector<std::array<double, 3>> compensation;
+  std::vector<std::int64_t> imu_times_ns;
+  std::optional<monorail_ImuIncrement> unpaired;  ///< the first sample of the next pair
+  std::uint64_t imu_batches = 0, imu_batch_gaps = 0;
+  std::uint64_t last_batch_sequence = 0;
+  std::map<std::string, std::uint64_t> messages;  ///< by topic
+};
+
+void noteTime(CraneSeries& s, std::int64_t t_ns) {
+  if (!s.has_t0 || t_ns < s.t0_ns) s.t0_ns = t_ns;
+  s.has_t0 = true;
+}
+
+void addImu(CraneSeries& s, const monorail_ImuBatch& batch) {
+  ++s.imu_batches;
+  if (s.last_batch_sequence != 0 && batch.sequence_number > s.last_batch_sequence + 1) {
+    s.imu_batch_gaps += batch.sequence_number - s.last_batch_sequence - 1;
+  }
+  s.last_batch_sequence = batch.sequence_number;
+  for (std::uint32_t i = 0; i < batch.samples._length; ++i) {
+    const monorail_ImuIncrement& x = batch.samples._buffer[i];
+    s.imu_times_ns.push_back(x.t_ns);
+    noteTime(s, x.t_ns);
+    // Consecutive pairs of samples, across batches: the paper's N = 2 update, its coning and
+    // sculling terms.
+    if (!s.unpaired) {
+      s.unpaired = x;
+      continue;
+    }
+    const monorail_ImuIncrement& a = *s.unpaired;
+    const navigation::Vector3<double> dtheta[2] = {
+        {a.dtheta_rad[0], a.dtheta_rad[1], a.dtheta_rad[2]},
+        {x.dtheta_rad[0], x.dtheta_rad[1], x.dtheta_rad[2]}};
+    const navigation::Vector3<double> dv[2] = {{a.dv_mps[0], a.dv_mps[1], a.dv_mps[2]},
+                                               {x.dv_mps[0], x.dv_mps[1], x.dv_mps[2]}};
+    const auto c = navigation::compensate<double>(dtheta, dv);
+    s.compensation.push_back({static_cast<double>(x.t_ns), c.coning_b.norm(), c.sculling_b.norm()});
+    s.unpaired.reset();
+  }
+}
+
+template <typename T>
+bool take(std::vector<T>& into, const mcap::Message& m) {
+  auto decoded = dds::decode<T>(m.data);
+  if (!decoded) return false;
+  into.push_back(*decoded.value());
+  return true;
+}
+
+/// Decodes what the report needs, by crane (the writer's partition).
+std::map<std::string, CraneSeries> collect(const mcap::Contents& capture, const std::string& only,
+                                           std::uint64_t& undecodable) {
+  std::map<std::string, CraneSeries> cranes;
+  for (const mcap::Message& m : capture.messages) {
+    const auto channel_it = capture.channels.find(m.channel_id);
+    if (channel_it == capture.channels.end()) continue;
+    const mcap::Channel& channel = channel_it->second;
+    const auto kind = dds::sampleKindOf(channel);
+    if (!kind || kind.value() != dds::SampleKind::kData) continue;
+    const std::string topic = dds::ddsTopicOf(channel);
+    bool ok = true;
+    if (topic == "ServiceStatus") {
+      auto status = dds::decode<monorail_ServiceStatus>(m.data);
+      if (!status) {
+        ++undecodable;
+        continue;
+      }
+      const std::string crane = status.value()->crane_id;
+      if (crane.empty() || (!only.empty() && crane != only)) continue;
+      cranes[crane].last_status[status.value()->service] = *status.value();
+      continue;
+    }
+    const std::string crane = dds::partitionOf(channel);
+    if (crane.empty() || (!only.empty() && crane != only)) continue;
+    CraneSeries& s = cranes[crane];
+    ++s.messages[topic];
+    if (topic == "FusedPose") ok = take(s.poses, m);
+    if (topic == "CraneTruth") ok = take(s.truth, m);
+    if (topic == "RailFix") ok = take(s.fixes, m);
+    if (topic == "StopAdvisory") ok = take(s.advisories, m);
+    if (topic == "StopTarget") ok = take(s.targets, m);
+    if (topic == "ImuBatch") {
+      auto batch = dds::decode<monorail_ImuBatch>(m.data);
+      ok = static_cast<bool>(batch);
+      if (batch) addImu(s, *batch.value());
+    }
+    if (!ok) ++undecodable;
+  }
+  return cranes;
+}
+
+/// The truth's chainage at `t_ns`, linearly between its samples; NaN without truth there.
+double truthAt(const CraneSeries& s, std::int64_t t_ns) {
+  const auto later =
+      std::lower_bound(s.truth.begin(), s.truth.end(), t_ns,
+                       [](const monorail_CraneTruth& x, std::int64_t t) { return x.t_ns < t; });
+  if (later == s.truth.end() || later == s.truth.begin()) return std::nan("");
+  const auto before = later - 1;
+  const double f =
+      static_cast<double>(t_ns - before->t_ns) / static_cast<double>(later->t_ns - before->t_ns);
+  return before->chainage_m + f * (later->chainage_m - before->chainage_m);
+}
+
+void writeSeries(const std::filesystem::path& dir, const CraneSeries& s) {
+  const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
+  std::ofstream pose(dir / "pose.tsv");
+  pose << "# t_s\tchainage_m\tsigma_m\tspeed_mps\tsigma_speed_mps\tstatus\ttruth_error_m\n";
+  for (const auto& p : s.poses) {
+    if (p.status == monorail_POSE_ALIGNING) continue;
+    pose << seconds(p.t_ns) << '\t' << p.chainage_m << '\t' << p.sigma_chainage_m << '\t'
+         << p.speed_mps << '\t' << p.sigma_speed_mps << '\t' << static_cast<int>(p.status) << '\t'
+         << p.chainage_m - truthAt(s, p.t_ns) << '\n';
+  }
+  std::ofstream truth(dir / "truth.tsv");
+  truth << "# t_s\tchainage_m\tspeed_mps\n";
+  for (const auto& t : s.truth)
+    truth << seconds(t.t_ns) << '\t' << t.chainage_m << '\t' << t.speed_mps << '\n';
+  std::ofstream fixes(dir / "fixes.tsv");
+  fixes << "# t_s\tinnovation_m\tsigma_innovation_m\tkind\tnis\n";
+  for (const auto& f : s.fixes) {
+    if (f.kind != monorail_FIX_ACCEPTED && f.kind != monorail_FIX_REJECTED) continue;
+    fixes << seconds(f.t_ns) << '\t' << f.innovation_m << '\t'
+          << std::sqrt(f.innovation_variance_m2) << '\t' << static_cast<int>(f.kind) << '\t'
+          << f.normalised_innovation_squared << '\n';
+  }
+  std::ofstream compensation(dir / "compensation.tsv");
+  compensation << "# t_s\tconing_rad\tsculling_mps\n";
+  for (const auto& c : s.compensation) {
+    compensation << (c[0] - static_cast<double>(s.t0_ns)) * kNs << '\t' << c[1] << '\t' << c[2]
+                 << '\n';
+  }
+  std::ofstream advisory(dir / "advisory.tsv");
+  advisory << "# t_s\tdistance_to_go_m\tphase\tadvised_mps\tconfidence\tin_tolerance\n";
+  for (const auto& a : s.advisories) {
+    // Advice without a target, or for want of poses, says nothing of the distance to go.
+    if (a.target_id[0] == '\0' || a.phase == monorail_STOP_NO_POSE) continue;
+    advisory << seconds(a.t_ns) << '\t' << a.distance_to_go_m << '\t' << static_cast<int>(a.phase)
+             << '\t' << a.advised_speed_mps << '\t' << a.confidence << '\t'
+             << (a.in_tolerance ? 1 : 0) << '\n';
+  }
+}
+
+/// The plots, as one gnuplot script run on the series.
+const char* kPlots = R"GNUPLOT(
+set terminal pngcairo size 1200,800 font ",11"
+set datafile separator "\t"
+set grid
+set key top left
+set output "chainage.png"
+set multiplot layout 2,1 title "Chainage and its 1-sigma"
+set ylabel "chainage, m"
+plot "pose.tsv" using 1:2 with lines lw 2 title "fused", "truth.tsv" using 1:2 with lines dt 2 title "truth"
+set xlabel "time, s"; set ylabel "m"; set logscale y
+plot "pose.tsv" using 1:3 with lines lw 2 title "sigma", "pose.tsv" using 1:(abs($7)) with lines title "|error against truth|"
+unset logscale y; unset multiplot
+set output "speed.png"; set title "Speed along the rail"; set xlabel "time, s"; set ylabel "m/s"
+plot "pose.tsv" using 1:4 with lines lw 2 title "fused", "truth.tsv" using 1:3 with lines dt 2 title "truth", \
+     "advisory.tsv" using 1:4 with steps title "advised"
+set output "fixes.png"; set title "Tag fix innovations (navigation less fix) with 3-sigma"; set ylabel "m"
+plot "fixes.tsv" using 1:(3*$3) with lines lc "grey" title "+3 sigma", "" using 1:(-3*$3) with lines lc "grey" title "-3 sigma", \
+     "" using 1:($4==0 ? $2 : 1/0) with points pt 7 ps 1.5 title "accepted", \
+     "" using 1:($4==1 ? $2 : 1/0) with points pt 2 ps 2 lw 2 title "rejected"
+set output "compensation.png"; set title "Coning and sculling corrections (paper, two samples)"
+set logscale y; set ylabel "rad (coning), m/s (sculling)"
+plot "compensation.tsv" using 1:2 with lines title "|coning|", "" using 1:3 with lines title "|sculling|"
+unset logscale y
+set output "advisory.png"; set title "Advisory phase against distance to go"; set xlabel "distance to go, m"
+set ytics ("idle" 0, "cruise" 1, "approach" 2, "brake" 3, "creep" 4, "stop" 5, "held" 6, "overshoot" 7, "uncertain" 8, "no pose" 9)
+set logscale x; set ylabel ""
+plot "advisory.tsv" using (abs($2)+0.001):3 with points pt 7 ps 0.6 title "phase"
+unset logscale x; set ytics auto
+set output "stop.png"; set title "The stop: 30 s either side of the advisor's last stop"
+set xlabel "time, s"; set ylabel "distance to go, m"; set y2label "error, m"; set y2tics
+set xrange [stop_s-30:stop_s+30]
+plot "advisory.tsv" using 1:2 with lines lw 2 title "distance to go (advisor)", \
+     "pose.tsv" using 1:7 axes x1y2 with lines title "fused less truth", \
+     "pose.tsv" using 1:(2*$3) axes x1y2 with lines dt 2 title "2 sigma", \
+     "pose.tsv" using 1:(-2*$3) axes x1y2 with lines dt 2 lc "grey" notitle
+)GNUPLOT";
+
+/// When the advisor last went into STOP, HELD or OVERSHOOT for the last target, s from the
+/// start; the last pose's time without one.
+double stopTime(const CraneSeries& s) {
+  const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
+  if (s.targets.empty()) return s.poses.empty() ? 0.0 : seconds(s.poses.back().t_ns);
+  const std::string last = s.targets.back().target_id;
+  const auto stopped = [](const monorail_StopAdvisory& a) {
+    return a.phase >= monorail_STOP_STOP && a.phase <= monorail_STOP_OVERSHOOT;
+  };
+  std::optional<double> entered;
+  bool before = false;
+  for (const auto& a : s.advisories) {
+    if (last != a.target_id) continue;
+    if (stopped(a) && !before) entered = seconds(a.t_ns);
+    before = stopped(a);
+  }
+  return entered.value_or(s.poses.empty() ? 0.0 : seconds(s.poses.back().t_ns));
+}
+
+navigation::Result<navigation::Success> plot(const std::filesystem::path& dir,
+                                             const CraneSeries& series) {
+  {
+    std::ofstream script(dir / "plots.gp");
+    script << "stop_s = " << stopTime(series) << "\n" << kPlots;
+  }
+  const std::string command = "cd '" + dir.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    return navigation::Error{"gnuplot failed on " + (dir / "plots.gp").string() +
+                             " (see gnuplot.log)"};
+  }
+  return navigation::Success{};
+}
+
+const char* phaseName(int phase) {
+  static const char* names[] = {"idle", "cruise", "approach",  "brake",     "creep",
+                                "stop", "held",   "overshoot", "uncertain", "no pose"};
+  return phase >= 0 && phase < 10 ? names[phase] : "?";
+}
+
+void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s) {
+  const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
+  md << "## " << crane << "\n\n";
+  md << "![chainage](" << crane << "/chainage.png)\n![stop](" << crane << "/stop.png)\n\n";
+  md << "Messages:";
+  for (const auto& [topic, n] : s.messages) md << " " << topic << " " << n << ";";
+  md << "\n\n### Stops\n\n| target | chainage, m | held at, s | phase at the end | distance to go, "
+        "m | "
+        "truth less target, m |\n|---|---:|---:|---|---:|---:|\n";
+  for (const auto& target : s.targets) {
+    std::optional<std::int64_t> held_ns;
+    const monorail_StopAdvisory* last = nullptr;
+    for (const auto& a : s.advisories) {
+      if (std::string(a.target_id) != target.target_id) continue;
+      last = &a;
+      if (!held_ns && a.phase == monorail_STOP_HELD) held_ns = a.t_ns;
+    }
+    const double truth = last ? truthAt(s, last->t_ns) : std::nan("");
+    char held[32] = "never";
+    if (held_ns) std::snprintf(held, sizeof held, "%.2f", seconds(*held_ns));
+    char row[256];
+    std::snprintf(row, sizeof row, "| %s | %.3f | %s | %s | %.3f | %+.3f |\n", target.target_id,
+                  target.chainage_m, held, last ? phaseName(last->phase) : "-",
+                  last ? last->distance_to_go_m : std::nan(""), truth - target.chainage_m);
+    md << row;
+  }
+  std::vector<double> errors;
+  for (const auto& p : s.poses) {
+    if (p.status == monorail_POSE_ALIGNING) continue;
+    const double e = p.chainage_m - truthAt(s, p.t_ns);
+    if (std::isfinite(e)) errors.push_back(std::abs(e));
+  }
+  std::sort(errors.begin(), errors.end());
+  md << "\n### Errors against the simulator's truth\n\n";
+  if (errors.empty()) {
+    md << "No truth in the capture (CraneTruth comes from monorail-sim only).\n";
+  } else {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "Chainage error over %zu poses: median %.3f m, p95 %.3f m, max %.3f m.\n",
+                  errors.size(), errors[errors.size() / 2], errors[errors.size() * 95 / 100],
+                  errors.back());
+    md << line;
+  }
+  std::map<int, int> fix_kinds;
+  for (const auto& f : s.fixes) ++fix_kinds[f.kind];
+  md << "\n### Tag fixes\n\naccepted " << fix_kinds[monorail_FIX_ACCEPTED] << ", rejected "
+     << fix_kinds[monorail_FIX_REJECTED] << ", missed tags " << fix_kinds[monorail_FIX_MISSED_TAG]
+     << ", unknown tags " << fix_kinds[monorail_FIX_UNKNOWN_TAG] << "\n";
+  // Gaps: IMU samples more than one and a half periods apart, poses more than a second.
+  std::vector<std::int64_t> times = s.imu_times_ns;
+  std::vector<std::int64_t> steps;
+  for (std::size_t i = 1; i < times.size(); ++i) steps.push_back(times[i] - times[i - 1]);
+  std::vector<std::int64_t> sorted = steps;
+  std::sort(sorted.begin(), sorted.end());
+  const std::int64_t period = sorted.empty() ? 0 : sorted[sorted.size() / 2];
+  md << "\n### Gaps\n\n";
+  std::size_t imu_gaps = 0;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    if (period > 0 && steps[i] * 2 > period * 3) {
+      if (++imu_gaps <= 10) {
+        md << "- IMU: " << static_cast<double>(steps[i]) * kNs
+           << " s without samples at t = " << seconds(times[i]) << " s\n";
+      }
+    }
+  }
+  md << "IMU: " << imu_gaps << " gaps in the samples, " << s.imu_batch_gaps
+     << " ImuBatch sequence numbers missing (of " << s.imu_batches << " batches).\n";
+  std::size_t pose_gaps = 0;
+  for (std::size_t i = 1; i < s.poses.size(); ++i) {
+    if (s.poses[i].t_ns - s.poses[i - 1].t_ns > 1'000'000'000) {
+      if (++pose_gaps <= 10) {
+        md << "- FusedPose: " << static_cast<double>(s.poses[i].t_ns - s.poses[i - 1].t_ns) * kNs
+           << " s without poses at t = " << seconds(s.poses[i - 1].t_ns) << " s\n";
+      }
+    }
+  }
+  md << "FusedPose: " << pose_gaps << " gaps of more than 1 s.\n";
+  md << "\n### Rejected samples (each service's last status)\n\n| service | in | out | rejected | "
+        "lost | deadlines missed | last error |\n|---|---:|---:|---:|---:|---:|---|\n";
+  for (const auto& [service, st] : s.last_status) {
+    md << "| " << service << " | " << st.samples_in << " | " << st.samples_out << " | "
+       << st.samples_rejected << " | " << st.samples_lost << " | " << st.deadlines_missed << " | "
+       << st.last_error << " |\n";
+  }
+  md << "\nPlots: [speed](" << crane << "/speed.png), [fixes](" << crane
+     << "/fixes.png), [coning and sculling](" << crane << "/compensation.png), [advisory phases]("
+     << crane << "/advisory.png).\n\n";
+}
+
+}  // namespace
+
+int runReport(const ReportOptions& options) {
+  auto capture = mcap::readAll(options.capture_path);
+  if (!capture) {
+    std::fprintf(stderr, "monorail report: %s\n", capture.error().message.c_str());
+    return kExitBadInput;
+  }
+  std::uint64_t undecodable = 0;
+  const auto cranes = collect(capture.value(), options.crane_id, undecodable);
+  if (cranes.empty()) {
+    std::fprintf(stderr, "monorail report: %s: no crane's samples%s\n",
+                 options.capture_path.c_str(),
+                 options.crane_id.empty() ? "" : (" of '" + options.crane_id + "'").c_str());
+    return kExitBadInput;
+  }
+  const std::filesystem::path out(options.out_dir);
+  std::error_code error;
+  std::filesystem::create_directories(out, error);
+  std::ofstream md(out / "report.md");
+  if (!md) {
+    std::fprintf(stderr, "monorail report: cannot write %s\n", (out / "report.md").c_str());
+    return kExitBadInput;
+  }
+  md << "# Capture report: " << options.capture_path << "\n\n";
+  const auto& summary = capture.value().summary;
+  md << capture.value().messages.size() << " messages in " << summary.chunks << " chunks; "
+     << summary.chunks_skipped << " damaged chunks left out; " << undecodable
+     << " messages not decodable; "
+     << (summary.complete ? "the file is complete" : "the file is NOT complete") << ".\n\n";
+  for (const auto& p : summary.problems) md << "- offset " << p.offset << ": " << p.what << "\n";
+  if (!capture.value().attachments.empty()) {
+    md << "Files it carries:";
+    for (const auto& a : capture.value().attachments)
+      md << " `" << a.name << "` (" << a.data.size() << " bytes);";
+    md << "\n\n";
+  }
+  int status = kExitOk;
+  for (const auto& [crane, series] : cranes) {
+    const std::filesystem::path dir = out / crane;
+    std::filesystem::create_directories(dir, error);
+    writeSeries(dir, series);
+    if (auto plotted = plot(dir, series); !plotted) {
+      std::fprintf(stderr, "monorail report: %s\n", plotted.error().message.c_str());
+      status = kExitBadInput;
+    }
+    summarise(md, crane, series);
+  }
+  std::printf("report of %zu crane(s) in %s\n", cranes.size(), (out / "report.md").c_str());
+  return status;
+}
+
+}  // namespace monorail::tool

@@ -1,0 +1,469 @@
+// monorail reprocess: runs one crane's SINS, fusion and stop advisor (the services' own nodes)
+// offline on a capture's inputs, and compares what they compute with what the services
+// published. The nodes depend only on their inputs and the inputs' timestamps, so on a sound
+// capture the two agree bit for bit; a difference is a change of the numerics, or an input
+// the services saw in another order than recorded.
+//
+// The SINS may have missed the first batches the recorder received (its reader matched the
+// IMU's writer later, at start-up): reprocessing starts at the batch where the recorded SINS
+// run started, whose id is the time of its first sample.
+//
+// Order of the inputs, as the services see them: the IMU batches in the order received; a tag
+// read before the first batch that reaches its time (the fusion takes reads at the first
+// update at or after their time); a stop target between the two poses it came between at the
+// recorder, or, where the recorded advice shows it, at the pose at which the advice changed
+// target (the advisor's own order of the two, which a loaded machine can make differ from the
+// recorder's). Advisories of standing still for want of poses (STOP_NO_POSE) come from the
+// advisor's wall clock, not from the inputs: they are left out of the comparison.
+#include <stdlib.h>  // mkdtemp
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+
+#include "../common/node_settings.hpp"
+#include "commands.hpp"
+#include "monorail/adapters/dds/capture_channels.hpp"
+#include "monorail/adapters/dds/capture_targets.hpp"
+#include "monorail/adapters/dds/cdr.hpp"
+#include "monorail/adapters/track_files.hpp"
+
+namespace monorail::tool {
+
+namespace {
+
+const char* const kInputs[] = {"ImuBatch", "RfidRead", "StopTarget"};
+const char* const kOutputs[] = {"NavState", "NavCorrection", "FusedPose", "RailFix",
+                                "StopAdvisory"};
+
+/// A folder of its own under the temporary directory, removed with everything in it.
+class TemporaryFolder {
+ public:
+  TemporaryFolder() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "monorail-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) != nullptr) path_ = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+bool isOneOf(const std::string& name, std::span<const char* const> names) {
+  return std::any_of(names.begin(), names.end(), [&](const char* n) { return name == n; });
+}
+
+/// A reprocessed output: its CDR, and the log time of the input it came from.
+struct Output {
+  std::vector<std::uint8_t> cdr;
+  std::uint64_t log_time_ns = 0;
+};
+
+struct Settings {
+  std::string crane_id;
+  service::SinsSettings sins;
+  nodes::FusionNodeSettings fusion;
+  service::AdvisorSettings advisor;
+  navigation::TrackMap map;
+};
+
+navigation::Result<Settings> loadSettings(const std::string& config_path,
+                                          const std::string& crane_id) {
+  auto config = service::Config::load(config_path);
+  if (!config) return config.error();
+  auto service = service::readServiceSettings(config.value());
+  if (!service) return service.error();
+  const std::string crane = crane_id.empty() ? service.value().crane_id : crane_id;
+  auto sins = service::readSinsSettings(config.value(), crane);
+  if (!sins) return sins.error();
+  auto fusion = service::readFusionSettings(config.value(), crane);
+  if (!fusion) return fusion.error();
+  auto advisor = service::readAdvisorSettings(config.value(), crane);
+  if (!advisor) return advisor.error();
+  auto navigation = service::readNavigationSettings(config.value());
+  if (!navigation) return navigation.error();
+  auto map = adapters::loadTrackMap(navigation.value().track_csv, navigation.value().tags_csv);
+  if (!map) return map.error();
+  return Settings{crane, sins.value(), fusion.value(), advisor.value(), std::move(map).value()};
+}
+
+/// The configuration a capture carries (monorail-record --attach CRANE/crane.toml=...): the
+/// attachments of that crane, written into `folder`; the configuration's path there.
+navigation::Result<std::string> attachedConfig(const mcap::Contents& capture,
+                                               const std::string& crane_id,
+                                               const std::filesystem::path& folder) {
+  std::string crane = crane_id;
+  if (crane.empty()) {
+    for (const mcap::Attachment& a : capture.attachments) {
+      if (!a.name.ends_with("/crane.toml")) continue;
+      if (!crane.empty() && a.name != crane + "/crane.toml") {
+        return navigation::Error{
+            "the capture carries the configurations of several cranes: give --crane"};
+      }
+      crane = a.name.substr(0, a.name.size() - std::string("/crane.toml").size());
+    }
+  }
+  if (crane.empty()) {
+    return navigation::Error{
+        "no --config, and the capture carries no CRANE/crane.toml (monorail-record "
+        "--attach)"};
+  }
+  bool found = false;
+  for (const mcap::Attachment& a : capture.attachments) {
+    if (!a.name.starts_with(crane + "/")) continue;
+    const std::string file = a.name.substr(crane.size() + 1);
+    if (file.empty() || file.find('/') != std::string::npos || file == "..") {
+      return navigation::Error{"attachment '" + a.name + "': not a plain file name"};
+    }
+    std::ofstream(folder / file, std::ios::binary) << a.data;
+    found = found || file == "crane.toml";
+  }
+  if (!found) return navigation::Error{"the capture carries no " + crane + "/crane.toml"};
+  return (folder / "crane.toml").string();
+}
+
+/// The crane's channels of a capture, by role.
+struct Channels {
+  std::map<std::uint16_t, std::string> inputs;  ///< id: DDS topic
+  std::map<std::uint16_t, dds::SampleKind> kinds;
+  std::map<std::uint16_t, std::string> outputs;                ///< data only
+  std::map<std::string, const mcap::Channel*> output_channel;  ///< topic: its channel
+};
+
+Channels classify(const mcap::Contents& capture, const std::string& crane) {
+  Channels channels;
+  for (const auto& [id, channel] : capture.channels) {
+    if (dds::partitionOf(channel) != crane) continue;
+    const std::string topic = dds::ddsTopicOf(channel);
+    const auto kind = dds::sampleKindOf(channel);
+    if (!kind) continue;
+    if (isOneOf(topic, kInputs)) {
+      channels.inputs[id] = topic;
+      channels.kinds[id] = kind.value();
+    } else if (isOneOf(topic, kOutputs) && kind.value() == dds::SampleKind::kData) {
+      channels.outputs[id] = topic;
+      channels.output_channel[topic] = &channel;
+    }
+  }
+  return channels;
+}
+
+/// Runs the three nodes of one crane as the services do, with the fusion answering the SINS
+/// directly.
+class Chain {
+ public:
+  explicit Chain(const Settings& settings)
+      : sins_(
+            settings.sins.node, settings.map, sins_report_,
+            [this](const monorail_NavState& s) { onState(s); },
+            [this](std::uint64_t sequence) { answer(sequence); }),
+        fusion_(settings.fusion, settings.map, fusion_report_,
+                {[this](const monorail_NavCorrection& c) {
+                   record("NavCorrection", dds::encode(c));
+                   pending_correction_ = c;
+                 },
+                 [this](const monorail_FusedPose& p) { onPose(p); },
+                 [this](const monorail_RailFix& f) { record("RailFix", dds::encode(f)); }}),
+        advisor_(
+            settings.advisor.node, settings.map, advisor_report_,
+            [this](const monorail_StopAdvisory& a) { record("StopAdvisory", dds::encode(a)); }) {}
+
+  void setReads(std::vector<dds::Decoded<monorail_RfidRead>> reads) { reads_ = std::move(reads); }
+  void setTargets(std::vector<dds::TimedTarget> targets) { targets_ = std::move(targets); }
+
+  void onBatch(const monorail_ImuBatch& batch, std::uint64_t log_time_ns) {
+    log_time_ns_ = log_time_ns;
+    while (next_read_ < reads_.size() && reads_[next_read_]->t_ns <= batch.sensor_t_ns) {
+      fusion_.onRead(*reads_[next_read_++]);
+    }
+    sins_.onBatch(batch);
+  }
+
+  const std::map<std::string, std::vector<Output>>& outputs() const { return outputs_; }
+  std::uint64_t rejected() const {
+    return sins_report_.samples_rejected + fusion_report_.samples_rejected +
+           advisor_report_.samples_rejected;
+  }
+
+ private:
+  void record(const std::string& topic, std::vector<std::uint8_t> cdr) {
+    outputs_[topic].push_back({std::move(cdr), log_time_ns_});
+  }
+  void onState(const monorail_NavState& state) {
+    record("NavState", dds::encode(state));
+    fusion_.onState(state);
+  }
+  void answer(std::uint64_t sequence) {
+    if (!pending_correction_) return;
+    static_cast<void>(sins_.takeCorrection(*pending_correction_, sequence));
+    pending_correction_.reset();
+  }
+  void onPose(const monorail_FusedPose& pose) {
+    record("FusedPose", dds::encode(pose));
+    // The targets that reached the advisor before this pose: after the pose received before.
+    while (next_target_ < targets_.size() && targets_[next_target_].dueAt(pose.t_ns)) {
+      applyTarget(targets_[next_target_++]);
+    }
+    advisor_.onPose(pose);
+  }
+  void applyTarget(const dds::TimedTarget& target) {
+    if (target.kind == dds::SampleKind::kData) {
+      auto decoded = dds::decode<monorail_StopTarget>(target.message->data);
+      if (!decoded) return advisor_report_.rejected(decoded.error().message);
+      return advisor_.onTarget(*decoded.value(), true, true);
+    }
+    // A dispose or unregister: the key only, as the advisor's reader would hand it over.
+    const auto key = dds::leadingStrings(target.message->data, 2);
+    if (!key)
+      return advisor_report_.rejected("StopTarget " + std::string(dds::toString(target.kind)) +
+                                      ": not a key of crane and target id");
+    monorail_StopTarget ended{};
+    std::snprintf(ended.crane_id, sizeof ended.crane_id, "%s", (*key)[0].c_str());
+    std::snprintf(ended.target_id, sizeof ended.target_id, "%s", (*key)[1].c_str());
+    advisor_.onTarget(ended, false, false);
+  }
+
+  nodes::Report sins_report_, fusion_report_, advisor_report_;
+  nodes::SinsNode sins_;
+  nodes::FusionNode fusion_;
+  nodes::AdvisorNode advisor_;
+  std::optional<monorail_NavCorrection> pending_correction_;
+  std::vector<dds::Decoded<monorail_RfidRead>> reads_;
+  std::size_t next_read_ = 0;
+  std::vector<dds::TimedTarget> targets_;
+  std::size_t next_target_ = 0;
+  std::uint64_t log_time_ns_ = 0;
+  std::map<std::string, std::vector<Output>> outputs_;
+};
+
+bool isNoPose(const std::vector<std::uint8_t>& cdr) {
+  auto advisory = dds::decode<monorail_StopAdvisory>(cdr);
+  return advisory && advisory.value()->phase == monorail_STOP_NO_POSE;
+}
+
+/// The recorded outputs of the crane, by topic, in the order received.
+std::map<std::string, std::vector<const mcap::Message*>> recordedOutputs(
+    const mcap::Contents& capture, const Channels& channels) {
+  std::map<std::string, std::vector<const mcap::Message*>> recorded;
+  for (const mcap::Message& m : capture.messages) {
+    const auto it = channels.outputs.find(m.channel_id);
+    if (it == channels.outputs.end()) continue;
+    if (it->second == "StopAdvisory" && isNoPose(m.data)) continue;
+    recorded[it->second].push_back(&m);
+  }
+  return recorded;
+}
+
+/// Prints, per topic, how many outputs agree byte for byte; returns whether all do.
+bool compare(const std::map<std::string, std::vector<const mcap::Message*>>& recorded,
+             const std::map<std::string, std::vector<Output>>& reprocessed) {
+  bool same = true;
+  for (const char* topic : kOutputs) {
+    const auto r = recorded.find(topic);
+    const auto p = reprocessed.find(topic);
+    const std::size_t n_recorded = r == recorded.end() ? 0 : r->second.size();
+    const std::size_t n_reprocessed = p == reprocessed.end() ? 0 : p->second.size();
+    std::size_t equal = 0;
+    std::optional<std::size_t> first_difference;
+    for (std::size_t i = 0; i < std::min(n_recorded, n_reprocessed); ++i) {
+      if (r->second[i]->data == p->second[i].cdr) {
+        ++equal;
+      } else if (!first_difference) {
+        first_difference = i;
+      }
+    }
+    const bool topic_same = equal == n_recorded && n_recorded == n_reprocessed;
+    same = same && topic_same;
+    std::printf("%-14s recorded %7zu  reprocessed %7zu  identical %7zu", topic, n_recorded,
+                n_reprocessed, equal);
+    if (first_difference) {
+      std::printf("  first difference at #%zu (recorded log time %llu ns)", *first_difference,
+                  static_cast<unsigned long long>(r->second[*first_difference]->log_time_ns));
+    }
+    std::printf("%s\n", topic_same ? "" : "  DIFFERENT");
+  }
+  return same;
+}
+
+/// The capture's inputs of the crane and the reprocessed outputs, with the recorded channels'
+/// metadata where there were any, and the crane's attachments.
+navigation::Result<navigation::Success> writeOutput(
+    const std::string& path, const mcap::Contents& capture, const Channels& channels,
+    const std::string& crane, const std::map<std::string, std::vector<Output>>& outputs) {
+  mcap::WriterOptions options;
+  options.sync_chunks = false;
+  auto opened = mcap::Writer::open(path, options);
+  if (!opened) return opened.error();
+  mcap::Writer& writer = *opened.value();
+  std::map<std::string, std::uint16_t> schemas;
+  const auto schemaOf = [&](const std::string& type,
+                            const std::string& idl) -> navigation::Result<std::uint16_t> {
+    if (const auto it = schemas.find(type); it != schemas.end()) return it->second;
+    auto id = writer.addSchema(type, "omgidl", idl);
+    if (id) schemas[type] = id.value();
+    return id;
+  };
+  for (const mcap::Attachment& a : capture.attachments) {
+    if (!a.name.starts_with(crane + "/")) continue;
+    if (auto attached = writer.addAttachment(a); !attached) return attached;
+  }
+  std::map<std::uint16_t, std::uint16_t> input_channels;  // recorded id: written id
+  for (const auto& [id, topic] : channels.inputs) {
+    const mcap::Channel& channel = capture.channels.at(id);
+    const mcap::Schema& schema = capture.schemas.at(channel.schema_id);
+    auto schema_id = schemaOf(schema.name, schema.data);
+    if (!schema_id) return schema_id.error();
+    auto written = writer.addChannel(schema_id.value(), channel.topic, "cdr", channel.metadata);
+    if (!written) return written.error();
+    input_channels[id] = written.value();
+  }
+  for (const mcap::Message& m : capture.messages) {
+    const auto it = input_channels.find(m.channel_id);
+    if (it == input_channels.end()) continue;
+    if (auto w = writer.write(it->second, m.log_time_ns, m.publish_time_ns, m.data); !w)
+      return w.error();
+  }
+  for (const auto& [topic, messages] : outputs) {
+    std::map<std::string, std::string> metadata;
+    if (const auto c = channels.output_channel.find(topic); c != channels.output_channel.end()) {
+      metadata = c->second->metadata;
+    } else {
+      metadata["dds_topic"] = topic;
+      metadata["partition"] = crane;
+      metadata["monorail.sample"] = "data";
+    }
+    metadata["monorail.reprocessed"] = "true";
+    const auto info = std::find_if(dds::projectTopics().begin(), dds::projectTopics().end(),
+                                   [&](const dds::TopicInfo& i) { return topic == i.name; });
+    auto schema_id = schemaOf(info->descriptor->m_typename, dds::projectIdl());
+    if (!schema_id) return schema_id.error();
+    auto channel = writer.addChannel(schema_id.value(), topic, "cdr", metadata);
+    if (!channel) return channel.error();
+    for (const Output& o : messages) {
+      if (auto w = writer.write(channel.value(), o.log_time_ns, o.log_time_ns, o.cdr); !w)
+        return w.error();
+    }
+  }
+  return writer.finish();
+}
+
+}  // namespace
+
+int runReprocess(const ReprocessOptions& options) {
+  auto capture = mcap::readAll(options.capture_path);
+  if (!capture) {
+    std::fprintf(stderr, "monorail reprocess: %s\n", capture.error().message.c_str());
+    return kExitBadInput;
+  }
+  const auto& summary = capture.value().summary;
+  if (!summary.problems.empty()) {
+    std::fprintf(stderr, "monorail reprocess: %s",
+                 mcap::describe(options.capture_path, summary.problems).c_str());
+  }
+  // The crane's configuration and survey: given, or carried by the capture.
+  std::string config_path = options.config_path;
+  TemporaryFolder attached;
+  if (config_path.empty()) {
+    auto extracted = attachedConfig(capture.value(), options.crane_id, attached.path());
+    if (!extracted) {
+      std::fprintf(stderr, "monorail reprocess: %s: %s\n", options.capture_path.c_str(),
+                   extracted.error().message.c_str());
+      return kExitBadInput;
+    }
+    config_path = extracted.value();
+  }
+  auto settings = loadSettings(config_path, options.crane_id);
+  if (!settings) {
+    std::fprintf(stderr, "monorail reprocess: %s: %s\n", config_path.c_str(),
+                 settings.error().message.c_str());
+    return kExitBadInput;
+  }
+  const std::string& crane = settings.value().crane_id;
+  const Channels channels = classify(capture.value(), crane);
+  const auto recorded = recordedOutputs(capture.value(), channels);
+
+  std::vector<dds::Decoded<monorail_RfidRead>> reads;
+  std::optional<std::uint64_t> first_run_id;
+  std::uint64_t bad_inputs = 0;
+  const auto bad = [&](const std::string& topic, const mcap::Message& m,
+                       const navigation::Error& e) {
+    if (++bad_inputs <= 10) {
+      std::fprintf(stderr, "monorail reprocess: %s message %u (log time %llu ns): %s\n",
+                   topic.c_str(), m.sequence, static_cast<unsigned long long>(m.log_time_ns),
+                   e.message.c_str());
+    }
+  };
+  for (const mcap::Message& m : capture.value().messages) {
+    if (const auto out = channels.outputs.find(m.channel_id); out != channels.outputs.end()) {
+      if (out->second == "NavState" && !first_run_id) {
+        if (auto state = dds::decode<monorail_NavState>(m.data))
+          first_run_id = state.value()->run_id;
+      }
+      continue;
+    }
+    const auto in = channels.inputs.find(m.channel_id);
+    if (in == channels.inputs.end()) continue;
+    if (in->second == "RfidRead" && channels.kinds.at(m.channel_id) == dds::SampleKind::kData) {
+      auto read = dds::decode<monorail_RfidRead>(m.data);
+      if (read)
+        reads.push_back(std::move(read).value());
+      else
+        bad(in->second, m, read.error());
+    }
+  }
+
+  Chain chain(settings.value());
+  chain.setReads(std::move(reads));
+  chain.setTargets(dds::timedTargets(capture.value(), crane));
+  std::size_t batches = 0, skipped = 0;
+  for (const mcap::Message& m : capture.value().messages) {
+    const auto in = channels.inputs.find(m.channel_id);
+    if (in == channels.inputs.end() || in->second != "ImuBatch" ||
+        channels.kinds.at(m.channel_id) != dds::SampleKind::kData) {
+      continue;
+    }
+    auto batch = dds::decode<monorail_ImuBatch>(m.data);
+    if (!batch) {
+      bad(in->second, m, batch.error());
+      continue;
+    }
+    if (first_run_id && batch.value()->sensor_t_ns < static_cast<std::int64_t>(*first_run_id)) {
+      ++skipped;
+      continue;
+    }
+    chain.onBatch(*batch.value(), m.log_time_ns);
+    ++batches;
+  }
+  std::printf(
+      "crane %s: %zu IMU batches reprocessed (%zu before the SINS's first run left out), "
+      "%llu inputs undecodable, %llu rejected by the nodes\n",
+      crane.c_str(), batches, skipped, static_cast<unsigned long long>(bad_inputs),
+      static_cast<unsigned long long>(chain.rejected()));
+  const bool same = compare(recorded, chain.outputs());
+  if (!options.out_path.empty()) {
+    if (auto written =
+            writeOutput(options.out_path, capture.value(), channels, crane, chain.outputs());
+        !written) {
+      std::fprintf(stderr, "monorail reprocess: %s\n", written.error().message.c_str());
+      return kExitBadInput;
+    }
+  }
+  if (batches == 0) {
+    std::fprintf(stderr, "monorail reprocess: %s: no ImuBatch of crane '%s'\n",
+                 options.capture_path.c_str(), crane.c_str());
+    return options.check ? kExitDifferent : kExitOk;
+  }
+  std::printf("%s\n",
+              same ? "identical to the recorded outputs" : "DIFFERENT from the recorded outputs");
+  return options.check && !same ? kExitDifferent : kExitOk;
+}
+
+}  // namespace monorail::tool

@@ -1,0 +1,101 @@
+// `monorail stop-trial`: closed-loop parking stops on the simulator, summed up in a JSON file.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "monorail/adapters/csv.hpp"
+#include "monorail/adapters/simulation/scenario_file.hpp"
+#include "monorail/experiments/stop_trial.hpp"
+
+namespace monorail::tool {
+
+namespace {
+
+std::string jsonNumber(double value) {
+  std::string text;
+  adapters::appendDouble(text, value);
+  return text;
+}
+
+std::string jsonList(const std::vector<double>& values) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += jsonNumber(values[i]);
+  }
+  return text + "]";
+}
+
+std::string summaryJson(const StopTrialOptions& options, const experiments::StopTrialSummary& s) {
+  std::string json = "{\n";
+  const auto field = [&](const char* key, const std::string& value, bool last = false) {
+    json += "  \"" + std::string(key) + "\": " + value + (last ? "\n" : ",\n");
+  };
+  field("runs", std::to_string(s.stop_errors_m.size()));
+  field("seed", std::to_string(options.seed));
+  field("target_m", jsonList(s.targets_m));
+  field("stop_error_m", jsonList(s.stop_errors_m));
+  field("stop_error_p95_m", jsonNumber(s.stop_error_p95_m));
+  field("along_track_error_p95_m", jsonNumber(s.along_track_error_p95_m));
+  field("nees_mean", jsonNumber(s.nees_mean));
+  field("false_in_tolerance_claims", std::to_string(s.false_in_tolerance_claims));
+  field("held_in_tolerance", std::to_string(s.held_in_tolerance));
+  field("missed_tags_detected", std::to_string(s.missed_tags_detected));
+  field("missed_tags_total", std::to_string(s.missed_tags_total));
+  field("fixes_accepted", std::to_string(s.fixes_accepted));
+  field("fixes_rejected", std::to_string(s.fixes_rejected), true);
+  return json + "}\n";
+}
+
+navigation::Result<experiments::StopTrialSummary> run(const StopTrialOptions& options) {
+  auto scenario = adapters::loadScenario(options.scenario_path);
+  if (!scenario) return scenario.error();
+  experiments::StopTrialConfig config;
+  config.scenario = scenario.value();
+  config.tolerance_m = options.tolerance_m;
+  config.navigator.compensation =
+      options.compensation == "interpolated"
+          ? navigation::TrackNavigatorConfig::Compensation::kInterpolated
+          : navigation::TrackNavigatorConfig::Compensation::kPaper;
+  if (auto valid = experiments::validate(config); !valid) {
+    return navigation::Error{options.scenario_path + ": " + valid.error().message};
+  }
+  // Write the summary where asked before the long run, so that a bad path fails at once.
+  std::FILE* probe = std::fopen(options.summary_path.c_str(), "w");
+  if (probe == nullptr) {
+    return navigation::Error{options.summary_path + ": cannot write the summary"};
+  }
+  std::fclose(probe);
+  const experiments::StopTrialSummary summary =
+      experiments::runStopTrial(config, options.seed, options.runs, options.threads);
+  std::FILE* file = std::fopen(options.summary_path.c_str(), "w");
+  const std::string json = summaryJson(options, summary);
+  if (file == nullptr || std::fwrite(json.data(), 1, json.size(), file) != json.size() ||
+      std::fclose(file) != 0) {
+    return navigation::Error{options.summary_path + ": writing the summary failed"};
+  }
+  return summary;
+}
+
+}  // namespace
+
+int runStopTrial(const StopTrialOptions& options) {
+  const auto summary = run(options);
+  if (!summary) {
+    std::fprintf(stderr, "monorail stop-trial: %s\n", summary.error().message.c_str());
+    return kExitBadInput;
+  }
+  const experiments::StopTrialSummary& s = summary.value();
+  std::printf(
+      "monorail stop-trial: %d runs; stop error p95 %.4f m; along-track error p95 %.4f m; "
+      "NEES %.3f; %d held in tolerance, %d false claims; missed tags %d of %d detected; "
+      "summary in %s\n",
+      options.runs, s.stop_error_p95_m, s.along_track_error_p95_m, s.nees_mean, s.held_in_tolerance,
+      s.false_in_tolerance_claims, s.missed_tags_detected, s.missed_tags_total,
+      options.summary_path.c_str());
+  return kExitOk;
+}
+
+}  // namespace monorail::tool

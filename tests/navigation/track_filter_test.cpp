@@ -1,0 +1,129 @@
+// The track filter's covariance against the spread of its own errors: a Monte Carlo of a crane
+// running east along a straight rail with the paper's fibre-optic IMU (random biases and noise
+// at its specification), rail-constraint and non-holonomic updates and a tag fix every 5 s.
+#include "monorail/navigation/track_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "monorail/simulation/classical_motion.hpp"
+#include "monorail/simulation/imu_error_model.hpp"
+
+namespace monorail::navigation {
+namespace {
+
+using namespace error_state;
+constexpr double kDeg = std::numbers::pi / 180.0;
+const Geodetic kSite{(39.0 + 56.0 / 60.0) * kDeg, (116.0 + 20.0 / 60.0) * kDeg, 0.0};
+
+constexpr double kGyroBiasSigma = 0.01 * kDeg / 3600.0;
+constexpr double kAccelBiasSigma = 30e-6 * 9.80665;
+constexpr double kRailSigma_m = 0.01;
+constexpr double kNonHolonomicSigma_mps = 1e-3;
+constexpr double kFixSigma_m = 0.02;
+
+ErrorMatrix initialCovariance() {
+  ErrorVector sigma;
+  sigma << 3e-5, 3e-5, 1e-3, Eigen::Vector3d::Constant(0.01), Eigen::Vector3d::Constant(0.05),
+      Eigen::Vector3d::Constant(kGyroBiasSigma), Eigen::Vector3d::Constant(kAccelBiasSigma);
+  return sigma.array().square().matrix().asDiagonal();
+}
+
+/// One run; returns the normalised estimation error squared of attitude, velocity and position
+/// at its end.
+double runOnce(std::uint64_t seed) {
+  simulation::GaussianSource gaussian(seed);
+  const auto draw = [&](double sigma) { return sigma * gaussian.next(); };
+  const simulation::EastwardOnParallel truth{kSite, 2.0};
+  simulation::ImuErrorModel errors = simulation::ImuErrorModel::paperFibreOptic();
+  for (int axis = 0; axis < 3; ++axis) {
+    errors.deterministic.gyro.bias(axis) = draw(kGyroBiasSigma);
+    errors.deterministic.accel.bias(axis) = draw(kAccelBiasSigma);
+  }
+  simulation::ImuErrorInjector imu(errors, seed + 1000);
+  const ErrorMatrix p0 = initialCovariance();
+  ErrorVector dx0 = ErrorVector::Zero();
+  for (int i = 0; i < 9; ++i) dx0(i) = draw(std::sqrt(p0(i, i)));
+
+  constexpr double kPeriod_s = 0.01;
+  TrackFilterNoise noise;
+  noise.angle_random_walk = errors.gyro_noise_radps * errors.gyro_noise_radps * kPeriod_s;
+  noise.velocity_random_walk = errors.accel_noise_mps2 * errors.accel_noise_mps2 * kPeriod_s;
+  TrackFilter filter(p0, noise);
+  ImuCalibration calibration;
+  Strapdown<EarthFrame> strapdown(4, withError(truth.truth(0), dx0), calibration);
+  constexpr std::int64_t kPeriod_ns = 10'000'000;
+  for (std::int64_t k = 0; k < 6000; ++k) {  // 60 s
+    const auto update =
+        strapdown.push(imu.apply(truth.sample(k * kPeriod_ns, (k + 1) * kPeriod_ns), kPeriod_s));
+    if (!update) continue;
+    EarthNavState nav = update->state;
+    const Eigen::Vector3d f_n = nav.q_nb * update->increment.velocityIncrement() / 0.04;
+    filter.predict(nav, f_n, 0.04);
+    const ErrorVector error = errorBetween(nav, truth.truth(nav.t_ns));
+    // The rail runs east: cross-track is north, vertical is up; the crane moves along it only.
+    const Eigen::Vector2d rail(error(kPosition + 1) + draw(kRailSigma_m),
+                               error(kPosition + 2) + draw(kRailSigma_m));
+    filter.update<2>(rail,
+                     trackConstraintJacobian(Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()),
+                     Eigen::Matrix2d::Identity() * kRailSigma_m * kRailSigma_m, 13.82);
+    const Eigen::Vector2d across =
+        Eigen::Vector2d(error(kVelocity + 1), error(kVelocity + 2)) +
+        Eigen::Vector2d(draw(kNonHolonomicSigma_mps), draw(kNonHolonomicSigma_mps));
+    filter.update<2>(
+        across, railVelocityJacobian(Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()),
+        Eigen::Matrix2d::Identity() * kNonHolonomicSigma_mps * kNonHolonomicSigma_mps, 13.82);
+    if (nav.t_ns % 5'000'000'000 == 0) {
+      const Eigen::Matrix<double, 1, 1> fix(error(kPosition) + draw(kFixSigma_m));
+      filter.update<1>(fix, alongTrackJacobian(Eigen::Vector3d::UnitX()),
+                       Eigen::Matrix<double, 1, 1>(kFixSigma_m * kFixSigma_m), 10.83);
+    }
+    filter.feedback(nav, calibration);
+    strapdown.setState(nav);
+    strapdown.setCalibration(calibration);
+  }
+  const ErrorVector final_error =
+      errorBetween(strapdown.state(), truth.truth(strapdown.state().t_ns));
+  const Eigen::Matrix<double, 9, 9> p = filter.covariance().topLeftCorner<9, 9>();
+  const Eigen::Matrix<double, 9, 1> e = final_error.head<9>();
+  return e.dot(p.ldlt().solve(e));
+}
+
+TEST(TrackFilter, ItsCovarianceMatchesTheSpreadOfItsErrors) {
+  // GIVEN 50 runs with errors, biases and noise drawn from what the filter assumes
+  constexpr int kRuns = 50;
+  double nees = 0.0;
+  for (int run = 0; run < kRuns; ++run) nees += runOnce(static_cast<std::uint64_t>(run + 1));
+  // THEN the mean normalised error squared per state is near 1: for 50 runs of 9 states it
+  // spreads by sqrt(2 / 450) = 0.067, so [0.7, 1.3] is four and a half sigma
+  const double normalised = nees / kRuns / 9.0;
+  RecordProperty("nees_per_state", std::to_string(normalised));
+  EXPECT_GT(normalised, 0.7);
+  EXPECT_LT(normalised, 1.3);
+}
+
+TEST(TrackFilter, FeedbackReturnsTheStateTheErrorDescribes) {
+  const simulation::EastwardOnParallel truth{kSite, 2.0};
+  ErrorMatrix p = initialCovariance();
+  TrackFilter filter(p, TrackFilterNoise{});
+  ErrorVector dx = ErrorVector::Zero();
+  dx.head<9>() << 1e-4, -2e-4, 5e-4, 0.02, -0.01, 0.003, 0.4, -0.3, 0.1;
+  EarthNavState nav = withError(truth.truth(0), dx);
+  // A perfect position-and-velocity measurement set drives the estimate to the error.
+  filter.update<3>(
+      errorBetween(nav, truth.truth(0)).segment<3>(kPosition),
+      [] {
+        MeasurementJacobian<3> h = MeasurementJacobian<3>::Zero();
+        h.block<3, 3>(0, kPosition).setIdentity();
+        return h;
+      }(),
+      Eigen::Matrix3d::Identity() * 1e-12, 1e9);
+  ImuCalibration calibration;
+  filter.feedback(nav, calibration);
+  EXPECT_LT(errorBetween(nav, truth.truth(0)).segment<3>(kPosition).norm(), 1e-5);
+}
+
+}  // namespace
+}  // namespace monorail::navigation
