@@ -32,6 +32,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_subdirectory(core)
 add_subdirectory(adapters)
 add_subdirectory(services)
+# What an integrator starts from: plain C on Cyclone DDS and idl/monorail.idl alone.
+add_subdirectory(deploy/examples/dispatch-client)
 
 if(MONORAIL_BUILD_TESTS)
   enable_testing()

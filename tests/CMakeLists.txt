@@ -94,6 +94,12 @@ if(NOT MONORAIL_SANITIZE)
   set_tests_properties(dds_two_cranes_chain PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  # The dispatch client example (deploy/examples/dispatch-client/) against one crane's services.
+  add_test(NAME dds_dispatch_client_example
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/dispatch-example-test 19)
+  set_tests_properties(dds_dispatch_client_example PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 90
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
   # Two hosts in network namespaces made by the test, joined by a veth pair (needs root).
   add_test(NAME dds_two_hosts_netns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns-test 23)
   set_tests_properties(dds_two_hosts_netns PROPERTIES
