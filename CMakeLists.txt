@@ -48,6 +48,8 @@ monorail_keep_out_of_the_laboratory(
   "${PROJECT_SOURCE_DIR}/services/record"
   "${PROJECT_SOURCE_DIR}/services/replay"
   "${PROJECT_SOURCE_DIR}/services/monorail/operate")
+# What an integrator starts from: plain C on Cyclone DDS and idl/monorail.idl alone.
+add_subdirectory(deploy/examples/dispatch-client)
 
 if(MONORAIL_BUILD_TESTS)
   enable_testing()
