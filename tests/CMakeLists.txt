@@ -66,6 +66,11 @@ endif()
 gtest_discover_tests(dds_adapter_tests DISCOVERY_MODE PRE_TEST PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
+# The services' nodes (SINS, fusion, advisor) in one process, without DDS.
+add_executable(nodes_tests nodes/nodes_test.cpp)
+target_link_libraries(nodes_tests PRIVATE monorail_nodes monorail_simulation GTest::gtest_main)
+gtest_discover_tests(nodes_tests DISCOVERY_MODE PRE_TEST)
+
 add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE monorail_adapters GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE MONORAIL_TOOL="$<TARGET_FILE:monorail>")

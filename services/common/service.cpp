@@ -162,8 +162,7 @@ navigation::Result<NavigationSettings> readNavigationSettings(const Config& conf
 }
 
 Status::Status(const dds::Participant& participant, std::string service, std::string crane_id)
-    : topic_(participant),
-      writer_(participant, topic_, ""),  // fleet-wide: every status in one partition
+    : writer_(participant, ""),  // fleet-wide: every status in one partition
       service_(std::move(service)),
       crane_id_(std::move(crane_id)) {}
 

@@ -96,7 +96,6 @@ class Status : public nodes::Report {
 
  private:
   void publish();
-  dds::Topic<monorail_ServiceStatus> topic_;
   dds::Writer<monorail_ServiceStatus> writer_;
   std::string service_;
   std::string crane_id_;

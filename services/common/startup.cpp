@@ -5,6 +5,20 @@
 #include "monorail/adapters/track_files.hpp"
 
 namespace monorail::service {
+namespace {
+
+// Never Cyclone's default configuration (multicast on every interface): the network is chosen
+// on purpose, by the configuration file or the environment.
+bool busChosen(const std::string& dds_config) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return !dds_config.empty() || (uri != nullptr && *uri != '\0');
+}
+
+const char* const kChooseTheBus =
+    "name a Cyclone configuration, deploy/cyclonedds-loopback.xml on one machine or "
+    "deploy/cyclonedds-mine.xml on the mine network";
+
+}  // namespace
 
 Startup::Startup(std::string name, const std::string& description)
     : name_(std::move(name)), app_(name_ + ": " + description) {
@@ -33,6 +47,11 @@ bool Startup::start(int argc, char** argv) {
   }
   settings_ = settings.value();
   if (!crane_id_.empty()) settings_.crane_id = crane_id_;
+  if (!busChosen(settings_.dds_config)) {
+    exit_code_ =
+        fail(std::string("service.dds_config and CYCLONEDDS_URI are both empty: ") + kChooseTheBus);
+    return false;
+  }
   // The IDL bounds the key (CraneId, string<32>); a longer one could not be sent.
   constexpr std::size_t kMaxCraneId = sizeof(monorail_CraneId) - 1;
   if (settings_.crane_id.empty() || settings_.crane_id.size() > kMaxCraneId) {
@@ -69,14 +88,9 @@ std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::st
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  // Never Cyclone's default configuration (multicast on every interface): the network is
-  // chosen on purpose, as the services' configuration files do.
-  if (options.dds_config.empty() && std::getenv("CYCLONEDDS_URI") == nullptr) {
-    std::fprintf(stderr,
-                 "%s: no DDS configuration: give --dds-config or set CYCLONEDDS_URI "
-                 "(deploy/cyclonedds-loopback.xml on one machine, deploy/cyclonedds-mine.xml "
-                 "on the mine network)\n",
-                 name.c_str());
+  if (!busChosen(options.dds_config)) {
+    std::fprintf(stderr, "%s: --dds-config and CYCLONEDDS_URI are both empty: %s\n", name.c_str(),
+                 kChooseTheBus);
     return 2;
   }
   setUpLogging(name, options.log_level);

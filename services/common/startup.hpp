@@ -12,6 +12,9 @@
 
 namespace monorail::service {
 
+/// The surveyed track of [navigation].
+navigation::Result<navigation::TrackMap> loadMap(const NavigationSettings& navigation);
+
 class Startup {
  public:
   Startup(std::string name, const std::string& description);
@@ -57,6 +60,28 @@ class Startup {
   int exit_code_ = 0;
 };
 
+/// The run of a crane's navigation service (SINS, fusion, advisor) after start(): its own
+/// settings (`read_settings(config, crane_id)`), [navigation] and the surveyed map, each problem
+/// an exit code 2 naming the key; the configuration logged; then a `Service(settings, map,
+/// participant)` on the bus, woken on what it attach()es to a waitset, until a shutdown signal.
+template <typename Service, typename ReadSettings>
+int runNavigationService(Startup& startup, ReadSettings read_settings) {
+  auto settings = read_settings(startup.config(), startup.settings().crane_id);
+  if (!settings) return startup.fail(settings.error().message);
+  auto navigation = readNavigationSettings(startup.config());
+  if (!navigation) return startup.fail(navigation.error().message);
+  auto map = loadMap(navigation.value());
+  if (!map) return startup.fail(map.error().message);
+  startup.announce();
+  return startup.run([&](dds::Participant& participant) {
+    Service service(settings.value(), map.value(), participant);
+    dds::WaitSet waitset(participant);
+    service.attach(waitset);
+    startup.signals().notify(waitset);
+    runLoop(waitset, service.status(), service.guard(), [&](const auto&) { service.onWake(); });
+  });
+}
+
 /// How a fleet-wide tool without a crane configuration (record, replay) joins the bus.
 struct BusOptions {
   int domain = 0;
@@ -69,8 +94,5 @@ void addBusOptions(CLI::App& app, BusOptions& options);
 /// end at once (help, or a bad option).
 std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::string& name,
                              const BusOptions& options);
-
-/// The surveyed track of [navigation].
-navigation::Result<navigation::TrackMap> loadMap(const NavigationSettings& navigation);
 
 }  // namespace monorail::service

@@ -114,15 +114,13 @@ int main(int argc, char** argv) {
   if (auto ok = dds::toDds(crane_id, target, sample); !ok) return startup.fail(ok.error().message);
   bool held = false;
   const int code = startup.run([&](dds::Participant& participant) {
-    dds::Topic<monorail_StopTarget> target_topic(participant);
-    dds::Topic<monorail_StopAdvisory> advisory_topic(participant);
-    dds::Writer<monorail_StopTarget> targets(participant, target_topic, crane_id);
+    dds::Writer<monorail_StopTarget> targets(participant, crane_id);
     if (cancel_only) {
       spdlog::info("cancelling target '{}' of crane '{}'", target.id, crane_id);
       static_cast<void>(cancel(targets, sample));
       return;
     }
-    dds::Reader<monorail_StopAdvisory> advisories(participant, advisory_topic, crane_id);
+    dds::Reader<monorail_StopAdvisory> advisories(participant, crane_id);
     if (const std::string failed = targets.write(sample); !failed.empty()) {
       throw dds::DdsError(failed, DDS_RETCODE_ERROR);
     }

@@ -26,8 +26,7 @@ class Acquisition {
       : crane_id_(crane_id),
         options_(options),
         reader_(std::move(reader)),
-        topic_(participant),
-        writer_(participant, topic_, crane_id_),
+        writer_(participant, crane_id_),
         status_(participant, "monorail-imu", crane_id) {}
 
   /// Publishes the whole source, or until `stopping` says so.
@@ -95,7 +94,6 @@ class Acquisition {
   std::string crane_id_;
   ImuOptions options_;
   adapters::ImuCsvReader reader_;
-  dds::Topic<monorail_ImuBatch> topic_;
   dds::Writer<monorail_ImuBatch> writer_;
   service::Status status_;
   std::vector<navigation::ImuSample> batch_;

@@ -1,5 +1,6 @@
-// monorail: the offline tool. Subcommands: sins, synth, simulate, paper, compare, fuse,
-// stop-trial, reprocess, report.
+// monorail: the offline tool. Operator commands (operate/) work on a crane's own files and
+// captures: sins, fuse, compare, reprocess, report. Research commands (research/) work on the
+// simulator: synth, simulate, paper, stop-trial.
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
@@ -132,6 +133,16 @@ void addReport(CLI::App& app, monorail::tool::ReportOptions& options) {
   report->add_option("--crane", options.crane_id, "only this crane");
 }
 
+/// The help lists the two kinds of command apart, as the source tree keeps them.
+void showInGroups(CLI::App& app) {
+  for (const char* name : {"sins", "fuse", "compare", "reprocess", "report"}) {
+    app.get_subcommand(name)->group("Operator commands (a crane's files and captures)");
+  }
+  for (const char* name : {"synth", "simulate", "paper", "stop-trial"}) {
+    app.get_subcommand(name)->group("Research commands (the simulator)");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,6 +166,7 @@ int main(int argc, char** argv) {
   addReprocess(app, reprocess);
   monorail::tool::ReportOptions report;
   addReport(app, report);
+  showInGroups(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -52,15 +52,14 @@ std::pair<std::optional<dds::RecordedPose>, std::optional<dds::RecordedPose>> po
 TargetsInStep::TargetsInStep(const mcap::Contents& capture,
                              const std::set<std::uint16_t>& target_channels,
                              const std::set<std::uint16_t>& imu_channels,
-                             dds::Participant& participant)
-    : pose_topic_(participant) {
+                             dds::Participant& participant) {
   std::set<std::string> cranes;
   for (const std::uint16_t id : target_channels) {
     cranes.insert(dds::partitionOf(capture.channels.at(id)));
   }
   for (const std::string& crane : cranes) {
     holdCrane(capture, crane, target_channels, imu_channels);
-    poses_.try_emplace(crane, participant, pose_topic_, crane);
+    poses_.try_emplace(crane, participant, crane);
   }
 }
 

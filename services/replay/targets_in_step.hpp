@@ -51,7 +51,6 @@ class TargetsInStep {
   bool waitForPose(const std::string& crane, std::int64_t t_ns, dds::WaitSet& waitset);
   void takePoses();
 
-  dds::Topic<monorail_FusedPose> pose_topic_;
   std::map<std::string, dds::Reader<monorail_FusedPose>> poses_;  ///< by crane
   std::map<std::string, std::int64_t> last_pose_ns_;              ///< the services', by crane
   std::map<const mcap::Message*, std::vector<Held>> due_before_;  ///< by IMU batch

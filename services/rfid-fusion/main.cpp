@@ -21,16 +21,11 @@ class Fusion {
   Fusion(const nodes::FusionNodeSettings& settings, const navigation::TrackMap& map,
          dds::Participant& participant)
       : crane_id_(settings.crane_id),
-        state_topic_(participant),
-        correction_topic_(participant),
-        read_topic_(participant),
-        pose_topic_(participant),
-        fix_topic_(participant),
-        states_(participant, state_topic_, crane_id_),
-        reads_(participant, read_topic_, crane_id_),
-        corrections_(participant, correction_topic_, crane_id_),
-        poses_(participant, pose_topic_, crane_id_),
-        fixes_(participant, fix_topic_, crane_id_),
+        states_(participant, crane_id_),
+        reads_(participant, crane_id_),
+        corrections_(participant, crane_id_),
+        poses_(participant, crane_id_),
+        fixes_(participant, crane_id_),
         status_(participant, "monorail-rfid-fusion", settings.crane_id),
         node_(settings, map, status_,
               {[this](const monorail_NavCorrection& c) { status_.send(corrections_, c); },
@@ -63,11 +58,6 @@ class Fusion {
 
  private:
   std::string crane_id_;
-  dds::Topic<monorail_NavState> state_topic_;
-  dds::Topic<monorail_NavCorrection> correction_topic_;
-  dds::Topic<monorail_RfidRead> read_topic_;
-  dds::Topic<monorail_FusedPose> pose_topic_;
-  dds::Topic<monorail_RailFix> fix_topic_;
   dds::Reader<monorail_NavState> states_;
   dds::Reader<monorail_RfidRead> reads_;
   dds::Writer<monorail_NavCorrection> corrections_;
@@ -87,19 +77,5 @@ int main(int argc, char** argv) {
   using namespace monorail;
   service::Startup startup("monorail-rfid-fusion", "the track-constrained fusion of one crane");
   if (!startup.start(argc, argv)) return startup.exitCode();
-  auto settings = service::readFusionSettings(startup.config(), startup.settings().crane_id);
-  if (!settings) return startup.fail(settings.error().message);
-  auto navigation = service::readNavigationSettings(startup.config());
-  if (!navigation) return startup.fail(navigation.error().message);
-  auto map = service::loadMap(navigation.value());
-  if (!map) return startup.fail(map.error().message);
-  startup.announce();
-  return startup.run([&](dds::Participant& participant) {
-    Fusion fusion(settings.value(), map.value(), participant);
-    dds::WaitSet waitset(participant);
-    fusion.attach(waitset);
-    startup.signals().notify(waitset);
-    service::runLoop(waitset, fusion.status(), fusion.guard(),
-                     [&](const auto&) { fusion.onWake(); });
-  });
+  return service::runNavigationService<Fusion>(startup, service::readFusionSettings);
 }

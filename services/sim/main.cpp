@@ -52,20 +52,13 @@ class Sim {
         options_(options),
         crane_(scenario, navigation::DriverModelConfig{}, options.seed),
         dwell_s_(scenario.motion.start_dwell_s),
-        imu_topic_(participant),
-        read_topic_(participant),
-        truth_topic_(participant),
-        advisory_topic_(participant),
-        pose_topic_(participant),
-        target_topic_(participant),
-        fix_topic_(participant),
-        imu_(participant, imu_topic_, crane_id_),
-        reads_(participant, read_topic_, crane_id_),
-        truth_(participant, truth_topic_, crane_id_),
-        advisories_(participant, advisory_topic_, crane_id_),
-        poses_(participant, pose_topic_, crane_id_),
-        targets_(participant, target_topic_, crane_id_),
-        fixes_(participant, fix_topic_, crane_id_),
+        imu_(participant, crane_id_),
+        reads_(participant, crane_id_),
+        truth_(participant, crane_id_),
+        advisories_(participant, crane_id_),
+        poses_(participant, crane_id_),
+        targets_(participant, crane_id_),
+        fixes_(participant, crane_id_),
         status_(participant, "monorail-sim", crane_id) {}
 
   /// Runs until the stop is over, the time is up or `stopping` says so; the final chainage.
@@ -241,13 +234,6 @@ class Sim {
   SimOptions options_;
   simulation::SimulatedCrane crane_;
   double dwell_s_;
-  dds::Topic<monorail_ImuBatch> imu_topic_;
-  dds::Topic<monorail_RfidRead> read_topic_;
-  dds::Topic<monorail_CraneTruth> truth_topic_;
-  dds::Topic<monorail_StopAdvisory> advisory_topic_;
-  dds::Topic<monorail_FusedPose> pose_topic_;
-  dds::Topic<monorail_StopTarget> target_topic_;
-  dds::Topic<monorail_RailFix> fix_topic_;
   dds::Writer<monorail_ImuBatch> imu_;
   dds::Writer<monorail_RfidRead> reads_;
   dds::Writer<monorail_CraneTruth> truth_;

@@ -18,12 +18,9 @@ class Sins {
   Sins(const service::SinsSettings& settings, const navigation::TrackMap& map,
        dds::Participant& participant)
       : settings_(settings),
-        imu_topic_(participant),
-        state_topic_(participant),
-        correction_topic_(participant),
-        imu_(participant, imu_topic_, settings_.node.crane_id),
-        states_(participant, state_topic_, settings_.node.crane_id),
-        corrections_(participant, correction_topic_, settings_.node.crane_id),
+        imu_(participant, settings_.node.crane_id),
+        states_(participant, settings_.node.crane_id),
+        corrections_(participant, settings_.node.crane_id),
         correction_wait_(participant),
         status_(participant, "monorail-sins", settings.node.crane_id),
         node_(
@@ -33,8 +30,11 @@ class Sins {
     correction_wait_.attach(corrections_.handle());
   }
 
-  dds_entity_t imuReader() const { return imu_.handle(); }
+  /// Batches and their reader's statuses wake the service's thread.
+  void attach(dds::WaitSet& waitset) { waitset.attach(imu_.handle()); }
   service::Status& status() { return status_; }
+  /// Unshared: the SINS has no listener, it waits for each correction itself.
+  std::mutex& guard() { return guard_; }
 
   void onWake() {
     imu_.updateStatus(status_.wire);
@@ -80,9 +80,6 @@ class Sins {
   }
 
   service::SinsSettings settings_;
-  dds::Topic<monorail_ImuBatch> imu_topic_;
-  dds::Topic<monorail_NavState> state_topic_;
-  dds::Topic<monorail_NavCorrection> correction_topic_;
   dds::Reader<monorail_ImuBatch> imu_;
   dds::Writer<monorail_NavState> states_;
   dds::Reader<monorail_NavCorrection> corrections_;
@@ -92,6 +89,7 @@ class Sins {
   dds::StatusCounts correction_status_;  ///< of the corrections reader: is a fusion there
   std::uint64_t answering_run_ = 0;
   bool fusion_answers_ = true;
+  std::mutex guard_;
 };
 
 }  // namespace
@@ -101,19 +99,5 @@ int main(int argc, char** argv) {
   using namespace monorail;
   service::Startup startup("monorail-sins", "the compensated strapdown of one crane");
   if (!startup.start(argc, argv)) return startup.exitCode();
-  auto settings = service::readSinsSettings(startup.config(), startup.settings().crane_id);
-  if (!settings) return startup.fail(settings.error().message);
-  auto navigation = service::readNavigationSettings(startup.config());
-  if (!navigation) return startup.fail(navigation.error().message);
-  auto map = service::loadMap(navigation.value());
-  if (!map) return startup.fail(map.error().message);
-  startup.announce();
-  return startup.run([&](dds::Participant& participant) {
-    Sins sins(settings.value(), map.value(), participant);
-    dds::WaitSet waitset(participant);
-    waitset.attach(sins.imuReader());
-    startup.signals().notify(waitset);
-    std::mutex unshared;  // the SINS has no listener: it waits for each correction itself
-    service::runLoop(waitset, sins.status(), unshared, [&](const auto&) { sins.onWake(); });
-  });
+  return service::runNavigationService<Sins>(startup, service::readSinsSettings);
 }

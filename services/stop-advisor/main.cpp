@@ -23,12 +23,9 @@ class Advisor {
           dds::Participant& participant)
       : crane_id_(settings.node.crane_id),
         pose_timeout_(settings.pose_timeout_s),
-        pose_topic_(participant),
-        target_topic_(participant),
-        advisory_topic_(participant),
-        poses_(participant, pose_topic_, crane_id_),
-        targets_(participant, target_topic_, crane_id_),
-        advisories_(participant, advisory_topic_, crane_id_),
+        poses_(participant, crane_id_),
+        targets_(participant, crane_id_),
+        advisories_(participant, crane_id_),
         status_(participant, "monorail-stop-advisor", settings.node.crane_id),
         node_(settings.node, map, status_,
               [this](const monorail_StopAdvisory& a) { status_.send(advisories_, a); }) {
@@ -70,9 +67,6 @@ class Advisor {
  private:
   std::string crane_id_;
   std::chrono::duration<double> pose_timeout_;
-  dds::Topic<monorail_FusedPose> pose_topic_;
-  dds::Topic<monorail_StopTarget> target_topic_;
-  dds::Topic<monorail_StopAdvisory> advisory_topic_;
   dds::Reader<monorail_FusedPose> poses_;
   dds::Reader<monorail_StopTarget> targets_;
   dds::Writer<monorail_StopAdvisory> advisories_;
@@ -93,20 +87,5 @@ int main(int argc, char** argv) {
   using namespace monorail;
   service::Startup startup("monorail-stop-advisor", "the parking-stop advisory of one crane");
   if (!startup.start(argc, argv)) return startup.exitCode();
-  auto navigation = service::readNavigationSettings(startup.config());
-  if (!navigation) return startup.fail(navigation.error().message);
-  auto advisor_settings =
-      service::readAdvisorSettings(startup.config(), startup.settings().crane_id);
-  if (!advisor_settings) return startup.fail(advisor_settings.error().message);
-  auto map = service::loadMap(navigation.value());
-  if (!map) return startup.fail(map.error().message);
-  startup.announce();
-  return startup.run([&](dds::Participant& participant) {
-    Advisor advisor(advisor_settings.value(), map.value(), participant);
-    dds::WaitSet waitset(participant);
-    advisor.attach(waitset);
-    startup.signals().notify(waitset);
-    service::runLoop(waitset, advisor.status(), advisor.guard(),
-                     [&](const auto&) { advisor.onWake(); });
-  });
+  return service::runNavigationService<Advisor>(startup, service::readAdvisorSettings);
 }

@@ -38,10 +38,9 @@ class DataListenerTest : public ::testing::Test {
  protected:
   DataListenerTest()
       : participant_(kDomain, ""),
-        topic_(participant_),
         crane_(craneOfThisTest()),
-        writer_(participant_, topic_, crane_),
-        reader_(participant_, topic_, crane_) {}
+        writer_(participant_, crane_),
+        reader_(participant_, crane_) {}
 
   /// Writes samples first..last once the reader is matched, and waits for their acknowledgement.
   void writeNumbered(std::uint64_t first, std::uint64_t last) {
@@ -71,7 +70,6 @@ class DataListenerTest : public ::testing::Test {
   }
 
   Participant participant_;
-  Topic<monorail_RfidRead> topic_;
   std::string crane_;
   Writer<monorail_RfidRead> writer_;
   Reader<monorail_RfidRead> reader_;

@@ -38,10 +38,8 @@ int main(int argc, char** argv) {
   if (!startup.start(argc, argv)) return startup.exitCode();
   std::map<std::string, CraneLatency> cranes;
   const int code = startup.run([&](dds::Participant& participant) {
-    dds::Topic<monorail_ImuBatch> imu_topic(participant);
-    dds::Topic<monorail_StopAdvisory> advisory_topic(participant);
-    dds::Reader<monorail_ImuBatch> batches(participant, imu_topic, "*");
-    dds::Reader<monorail_StopAdvisory> advisories(participant, advisory_topic, "*");
+    dds::Reader<monorail_ImuBatch> batches(participant, "*");
+    dds::Reader<monorail_StopAdvisory> advisories(participant, "*");
     dds::WaitSet waitset(participant);
     waitset.attach(batches.handle());
     waitset.attach(advisories.handle());

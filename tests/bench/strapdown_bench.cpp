@@ -1,6 +1,6 @@
 // Throughput of the compensated strapdown update, ns per IMU sample, for N = 1..6, beside a
 // baseline measured in the same run: summing the same increments (the least work any
-// navigation must do per sample). Report ratios, not absolute times: see README.
+// navigation must do per sample). Report ratios, not absolute times: see docs/numerics.md, "Speed".
 #include <benchmark/benchmark.h>
 
 #include <numbers>

@@ -1,5 +1,5 @@
 // `monorail paper` writes its tables, figures and report (a short window keeps the test fast;
-// the figures of the full case are measured by the command itself, see README).
+// the figures of the full case are measured by the command itself, see docs/numerics.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -26,8 +26,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 template <typename T>
 void publishAll(dds::Participant& participant, const std::string& crane,
                 const std::vector<T>& samples) {
-  dds::Topic<T> topic(participant);
-  dds::Writer<T> writer(participant, topic, crane);
+  dds::Writer<T> writer(participant, crane);
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   while (writer.matchedReaders() == 0 && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -100,8 +99,7 @@ void garbagePose(dds::Participant& participant, const std::string& crane) {
 template <typename T, typename Accept, typename Print>
 bool waitFor(dds::Participant& participant, const std::string& partition, service::Startup& startup,
              double seconds, Accept&& accept, Print&& print) {
-  dds::Topic<T> topic(participant);
-  dds::Reader<T> reader(participant, topic, partition);
+  dds::Reader<T> reader(participant, partition);
   dds::WaitSet waitset(participant);
   waitset.attach(reader.handle());
   startup.signals().notify(waitset);

@@ -11,6 +11,8 @@
 
 namespace monorail::dds {
 
+/// The topic of T in the participant. Each writer and reader holds its own: Cyclone gives every
+/// dds_create_topic of the same name and type its own handle to the one topic.
 template <typename T>
 class Topic {
  public:
@@ -45,10 +47,10 @@ struct StatusCounts {
 template <typename T>
 class Writer {
  public:
-  Writer(const Participant& participant, const Topic<T>& topic, const std::string& partition) {
+  Writer(const Participant& participant, const std::string& partition) : topic_(participant) {
     const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
     writer_ =
-        Entity(check(dds_create_writer(participant.handle(), topic.handle(), qos.get(), nullptr),
+        Entity(check(dds_create_writer(participant.handle(), topic_.handle(), qos.get(), nullptr),
                      std::string("creating a writer of ") + TopicTraits<T>::kName));
   }
   /// Writes one sample; the error text names the topic.
@@ -69,6 +71,7 @@ class Writer {
   dds_entity_t handle() const { return writer_.handle(); }
 
  private:
+  Topic<T> topic_;  ///< first: it outlives the writer
   Entity writer_;
 };
 
@@ -85,10 +88,10 @@ std::uint32_t updateReaderStatus(dds_entity_t reader, const char* topic, StatusC
 template <typename T>
 class Reader {
  public:
-  Reader(const Participant& participant, const Topic<T>& topic, const std::string& partition) {
+  Reader(const Participant& participant, const std::string& partition) : topic_(participant) {
     const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
     reader_ =
-        Entity(check(dds_create_reader(participant.handle(), topic.handle(), qos.get(), nullptr),
+        Entity(check(dds_create_reader(participant.handle(), topic_.handle(), qos.get(), nullptr),
                      std::string("creating a reader of ") + TopicTraits<T>::kName));
     check(dds_set_status_mask(reader_.handle(), kReaderStatusMask),
           std::string("status mask of the reader of ") + TopicTraits<T>::kName);
@@ -122,6 +125,7 @@ class Reader {
   dds_entity_t handle() const { return reader_.handle(); }
 
  private:
+  Topic<T> topic_;  ///< first: it outlives the reader
   Entity reader_;
 };
 

@@ -2,7 +2,7 @@
 // A reader's samples handled where they arrive: Cyclone calls the listener from its receive
 // thread as soon as it has put the data in the reader, instead of waking a waitset's thread
 // that then takes it. That is one thread wake-up less per sample and per hop of the chain
-// (README, "The DDS services": the latency measured both ways).
+// (docs/decisions/0012-listener-in-the-receive-thread.md: the latency measured both ways).
 //
 // The callback runs on Cyclone's thread, beside the service's own: whatever both touch needs a
 // lock. It must not block for long either, since the same thread carries the acknowledgements
