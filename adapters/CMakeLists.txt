@@ -30,6 +30,7 @@ configure_file(src/dds/project_topics.cpp.in project_topics.cpp @ONLY)
 add_library(monorail_dds
   ${CMAKE_CURRENT_BINARY_DIR}/project_topics.cpp
   src/dds/raw_cdr.cpp
+  src/dds/capture_schemas.cpp
   src/dds/cdr.cpp
   src/dds/recorded_qos.cpp
   src/dds/convert.cpp

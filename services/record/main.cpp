@@ -1,6 +1,7 @@
 // monorail-record: captures the project's topics into MCAP, as the CDR bytes received, never
 // deserialised. A channel per topic, writer partition and kind of sample (data, or the key of a
-// dispose or unregister), with the writer's QoS in its metadata; the schema is the IDL text.
+// dispose or unregister), with the writer's QoS in its metadata; the schema is the IDL text,
+// with the type's key holder for a dispose or unregister (capture_schemas.hpp).
 // Log time is the wall clock at reception; publish time the sample's source timestamp. A chunk
 // is closed, and synced to the disk, every half second (--chunk-seconds): a crash or a power
 // loss loses at most the last second.
@@ -12,7 +13,7 @@
 #include <tuple>
 
 #include "../common/startup.hpp"
-#include "monorail/adapters/dds/raw_cdr.hpp"
+#include "monorail/adapters/dds/capture_schemas.hpp"
 #include "monorail/adapters/mcap.hpp"
 
 namespace monorail {
@@ -132,12 +133,8 @@ class Capture {
         writer_qos.contains("partition") ? writer_qos.at("partition") : "";
     const auto key = std::make_tuple(std::string(topic.info.name), partition, kind);
     if (const auto it = channels_.find(key); it != channels_.end()) return it->second;
-    const std::string type = topic.info.descriptor->m_typename;
-    if (!schemas_.contains(type)) {
-      auto schema = writer_->addSchema(type, "omgidl", dds::projectIdl());
-      if (!schema) return schema.error();
-      schemas_[type] = schema.value();
-    }
+    auto schema = schemaOf(topic.info, kind);
+    if (!schema) return schema.error();
     std::map<std::string, std::string> metadata = writer_qos;
     metadata["dds_topic"] = topic.info.name;
     metadata["monorail.sample"] = dds::toString(kind);
@@ -146,10 +143,22 @@ class Capture {
     const std::string mcap_topic = kind == dds::SampleKind::kData
                                        ? std::string(topic.info.name)
                                        : std::string(topic.info.name) + "/" + dds::toString(kind);
-    auto channel = writer_->addChannel(schemas_[type], mcap_topic, "cdr", metadata);
+    auto channel = writer_->addChannel(schema.value(), mcap_topic, "cdr", metadata);
     if (!channel) return channel.error();
     channels_[key] = channel.value();
     return channel.value();
+  }
+
+  /// The schema of the topic's samples of `kind`, added to the file at its first channel.
+  navigation::Result<std::uint16_t> schemaOf(const dds::TopicInfo& topic, dds::SampleKind kind) {
+    auto schema = dds::channelSchemaOf(topic, kind);
+    if (!schema) return schema.error();
+    if (const auto it = schemas_.find(schema.value().name); it != schemas_.end()) {
+      return it->second;
+    }
+    auto id = writer_->addSchema(schema.value().name, "omgidl", schema.value().idl);
+    if (id) schemas_[schema.value().name] = id.value();
+    return id;
   }
 
   RecordOptions options_;

@@ -12,6 +12,7 @@
 
 #include "../common/startup.hpp"
 #include "monorail/adapters/dds/capture_channels.hpp"
+#include "monorail/adapters/dds/capture_schemas.hpp"
 #include "targets_in_step.hpp"
 
 namespace monorail {
@@ -60,7 +61,9 @@ class Replayer {
       auto kind = dds::sampleKindOf(channel);
       if (!kind)
         return navigation::Error{"channel '" + channel.topic + "': " + kind.error().message};
-      auto writer = writerFor(topic, schema->second.name, channel.metadata);
+      // A dispose or unregister channel's schema may be the key holder: the writer is the
+      // data's, of the type the key holder holds the key of.
+      auto writer = writerFor(topic, dds::ddsTypeOfSchema(schema->second.name), channel.metadata);
       if (!writer)
         return navigation::Error{"channel '" + channel.topic + "': " + writer.error().message};
       routes_[id] = {topics_.at(topic).get(), writer.value(), kind.value()};

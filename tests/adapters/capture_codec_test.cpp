@@ -1,9 +1,11 @@
-// The CDR codec, the recorded-QoS metadata and the key reader of replay: what comes out of a
-// capture is checked, and bad bytes or metadata are errors that say what, never a crash.
+// The CDR codec, the recorded-QoS metadata, the key reader of replay and the channels' schemas:
+// what comes out of a capture is checked, and bad bytes or metadata are errors that say what,
+// never a crash.
 #include <gtest/gtest.h>
 
 #include <cstring>
 
+#include "monorail/adapters/dds/capture_schemas.hpp"
 #include "monorail/adapters/dds/cdr.hpp"
 #include "monorail/adapters/dds/endpoints.hpp"
 #include "monorail/adapters/dds/raw_cdr.hpp"
@@ -122,6 +124,69 @@ TEST(ReplayKeys, TheLeadingStringsOfAStopTargetAreItsKey) {
   EXPECT_EQ(keyStringsOf("other::Type"), 0);
   const std::vector<std::uint8_t> cut = {0x00, 0x01, 0x00, 0x00, 0x20, 0x00, 0x00, 0x00, 'c'};
   EXPECT_FALSE(leadingStrings(cut, 1));
+}
+
+TEST(ChannelSchemas, DataChannelsDeclareTheTypeInTheProjectsIdl) {
+  for (const TopicInfo& topic : projectTopics()) {
+    auto schema = channelSchemaOf(topic, SampleKind::kData);
+    ASSERT_TRUE(schema) << topic.name << ": " << schema.error().message;
+    EXPECT_EQ(schema.value().name, topic.descriptor->m_typename);
+    EXPECT_EQ(schema.value().idl, projectIdl());
+  }
+}
+
+TEST(ChannelSchemas, AStopTargetsDisposeDeclaresItsKeyHolder) {
+  auto schema = channelSchemaOf(*projectTopicNamed("StopTarget"), SampleKind::kDispose);
+  ASSERT_TRUE(schema) << schema.error().message;
+  EXPECT_EQ(schema.value().name, "monorail::StopTargetKeyHolder");
+  // The key members in the type's order with their bounds (string<32> counts 32 characters;
+  // the descriptor's bound of 33 counts the NUL), @final as the type.
+  EXPECT_EQ(schema.value().idl,
+            "// The key holder of monorail::StopTarget (DDS-XTypes 1.3, 7.6.8): what its disposes "
+            "and unregisters carry.\n"
+            "module monorail {\n"
+            "  @final\n"
+            "  struct StopTargetKeyHolder {\n"
+            "    @key string<32> crane_id;\n"
+            "    @key string<32> target_id;\n"
+            "  };\n"
+            "};\n");
+}
+
+TEST(ChannelSchemas, EveryTopicsKeyHolderHoldsItsKeysInOrder) {
+  for (const TopicInfo& topic : projectTopics()) {
+    auto schema = channelSchemaOf(topic, SampleKind::kUnregister);
+    ASSERT_TRUE(schema) << topic.name << ": " << schema.error().message;
+    EXPECT_EQ(schema.value().name, std::string(topic.descriptor->m_typename) + "KeyHolder");
+    const std::string& holder = schema.value().idl;
+    std::size_t at = 0;
+    for (std::uint32_t k = 0; k < topic.descriptor->m_nkeys; ++k) {
+      const std::string member = std::string(" ") + topic.descriptor->m_keys[k].m_name + ";\n";
+      const std::size_t found = holder.find(member, at);
+      ASSERT_NE(found, std::string::npos) << topic.name << ": key " << member;
+      at = found + member.size();
+    }
+    // As many members as keys: each member line is a key.
+    std::size_t members = 0;
+    for (std::size_t i = holder.find("@key"); i != std::string::npos;
+         i = holder.find("@key", i + 1))
+      ++members;
+    EXPECT_EQ(members, topic.descriptor->m_nkeys) << topic.name;
+  }
+}
+
+TEST(ChannelSchemas, AKeyHolderNamesTheTypeItHoldsTheKeyOf) {
+  EXPECT_EQ(ddsTypeOfSchema("monorail::StopTargetKeyHolder"), "monorail::StopTarget");
+  EXPECT_EQ(ddsTypeOfSchema("monorail::StopTarget"), "monorail::StopTarget");
+  // Not a project type's key holder: the name as it is.
+  EXPECT_EQ(ddsTypeOfSchema("other::TypeKeyHolder"), "other::TypeKeyHolder");
+  EXPECT_TRUE(schemaFitsKind("monorail::ImuBatch", SampleKind::kData));
+  EXPECT_TRUE(schemaFitsKind("monorail::ImuBatchKeyHolder", SampleKind::kDispose));
+  EXPECT_TRUE(schemaFitsKind("monorail::ImuBatchKeyHolder", SampleKind::kUnregister));
+  // A capture recorded before key holders: the whole type on a dispose channel.
+  EXPECT_FALSE(schemaFitsKind("monorail::ImuBatch", SampleKind::kDispose));
+  EXPECT_FALSE(schemaFitsKind("monorail::ImuBatchKeyHolder", SampleKind::kData));
+  EXPECT_EQ(projectTopicNamed("NoSuchTopic"), nullptr);
 }
 
 }  // namespace

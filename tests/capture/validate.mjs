@@ -1,6 +1,8 @@
 // Checks a capture with MCAP readers that are not ours: @mcap/core's stream reader (every
 // record, chunk CRCs) and indexed reader (summary, chunk and message indexes, CRCs again), and
-// decodes every data message with the IDL schema the file carries (@foxglove/omgidl-*).
+// decodes every message of every channel (data, and the keys of disposes and unregisters)
+// with the IDL schema its channel declares (@foxglove/omgidl-*); each must encode back to its
+// own bytes, so that the schema accounts for every byte. A message that does not is a problem.
 // Prints one JSON object: message counts per topic and what was checked; exits 1 on a problem.
 //   node validate.mjs FILE.mcap [--expect TOPIC.FIELD=VALUE ...] [--min TOPIC=COUNT ...]
 //                               [--attachments N]
@@ -8,12 +10,12 @@
 // --attachments N: it carries N files, their CRCs sound.
 //   node validate.mjs FILE.mcap --cut-short
 // A file whose writer died (no summary): the stream reader's messages up to where it stops,
-// and the last log time (ns) among them.
+// each decoded as above, and the last log time (ns) among them.
 import { readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32 } from "@foxglove/crc";
 import { parseIDL } from "@foxglove/omgidl-parser";
-import { MessageReader } from "@foxglove/omgidl-serialization";
+import { MessageReader, MessageWriter } from "@foxglove/omgidl-serialization";
 import { decompress } from "fzstd";
 
 const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
@@ -68,22 +70,25 @@ const readable = {
   read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
 };
 const indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
-const readers = new Map();
+const codecs = new Map();
 const topicCounts = {};
-let indexedCount = 0;
+const undecoded = new Map();  // topic: { count, first }
+let indexedCount = 0, decodedCount = 0;
 for await (const message of indexed.readMessages({ validateCrcs: true })) {
   ++indexedCount;
   const channel = indexed.channelsById.get(message.channelId);
   topicCounts[channel.topic] = (topicCounts[channel.topic] ?? 0) + 1;
-  if (channel.metadata.get("monorail.sample") !== "data") continue;
-  // 3. Decoded with the schema the file carries.
-  let reader = readers.get(channel.schemaId);
-  if (!reader) {
-    const schema = indexed.schemasById.get(channel.schemaId);
-    reader = new MessageReader(schema.name, parseIDL(new TextDecoder().decode(schema.data)));
-    readers.set(channel.schemaId, reader);
+  // 3. Decoded with the schema the channel declares, and encoded back.
+  let decoded;
+  try {
+    decoded = decode(indexed.schemasById, codecs, channel, message.data);
+  } catch (e) {
+    const seen = undecoded.get(channel.topic) ?? { count: 0, first: `message ${message.sequence}: ${e.message ?? e}` };
+    ++seen.count;
+    undecoded.set(channel.topic, seen);
+    continue;
   }
-  const decoded = reader.readMessage(message.data);
+  ++decodedCount;
   for (const e of expectations) {
     if (e.met || e.topic !== channel.topic) continue;
     const actual = decoded[e.field];
@@ -96,6 +101,9 @@ for await (const a of indexed.readAttachments({ validateCrcs: true })) attachmen
 if (expectedAttachments !== undefined && attachments.length !== expectedAttachments) {
   problems.push(`${attachments.length} attachments, expected ${expectedAttachments}`);
 }
+for (const [topic, { count, first }] of undecoded) {
+  problems.push(`${topic}: ${count} messages the channel's schema does not decode (first: ${first})`);
+}
 const streamTotal = [...streamCounts.values()].reduce((a, b) => a + b, 0);
 if (streamTotal !== indexedCount) problems.push(`stream reader read ${streamTotal} messages, indexed reader ${indexedCount}`);
 if (indexed.statistics && Number(indexed.statistics.messageCount) !== indexedCount) {
@@ -107,23 +115,60 @@ for (const m of minimums) {
 }
 console.log(JSON.stringify({
   file: path, messages: indexedCount, chunks: indexed.chunkIndexes.length, channels: indexed.channelsById.size,
-  schemas: indexed.schemasById.size, attachments, topics: topicCounts, expectations_met: expectations.length, problems,
+  schemas: indexed.schemasById.size, attachments, topics: topicCounts, decoded: decodedCount,
+  expectations_met: expectations.length, problems,
 }, null, 1));
 process.exit(problems.length === 0 ? 0 : 1);
+
+/// A message decoded with its channel's schema (of `schemas`, by id; `codecs` keeps what was
+/// made of each); throws where the schema does not account for every byte: it reads past the
+/// end, or what it read encodes back to other bytes. The options' padding count (XTypes 1.3,
+/// 7.6.3.1.2) says how many trailing bytes are padding.
+function decode(schemas, codecs, channel, data) {
+  let codec = codecs.get(channel.schemaId);
+  if (!codec) {
+    const schema = schemas.get(channel.schemaId);
+    if (!schema || schema.encoding !== "omgidl") throw new Error(`schema ${channel.schemaId} is not OMG IDL`);
+    const definitions = parseIDL(new TextDecoder().decode(schema.data));
+    codec = { name: schema.name, reader: new MessageReader(schema.name, definitions), definitions, writers: new Map() };
+    codecs.set(channel.schemaId, codec);
+  }
+  const decoded = codec.reader.readMessage(data);
+  // Written back in the message's own encapsulation (XCDR1 or XCDR2, its endianness).
+  let writer = codec.writers.get(data[1]);
+  if (!writer) {
+    writer = new MessageWriter(codec.name, codec.definitions, { kind: data[1] });
+    codec.writers.set(data[1], writer);
+  }
+  const again = writer.writeMessage(decoded);
+  const body = Buffer.from(data.subarray(4, data.length - (data[3] & 3)));
+  if (!body.equals(Buffer.from(again.subarray(4)))) {
+    throw new Error(`${codec.name} accounts for ${again.length - 4} of its ${body.length} bytes`);
+  }
+  return decoded;
+}
 
 async function cutShort(path) {
   const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
   stream.append(new Uint8Array(await readFile(path)));
-  let messages = 0, last = 0n, error = "";
+  const schemas = new Map(), channels = new Map(), codecs = new Map();
+  let messages = 0, undecodable = 0, last = 0n, error = "";
   try {
     for (let record; (record = stream.nextRecord()); ) {
+      if (record.type === "Schema") schemas.set(record.id, record);
+      if (record.type === "Channel") channels.set(record.id, record);
       if (record.type !== "Message") continue;
       ++messages;
       if (record.logTime > last) last = record.logTime;
+      try {
+        decode(schemas, codecs, channels.get(record.channelId), record.data);
+      } catch (e) {
+        ++undecodable;
+      }
     }
   } catch (e) {
     error = String(e.message ?? e);
   }
-  console.log(JSON.stringify({ file: path, messages, last_log_time_ns: last.toString(), ended: stream.done(), error }));
-  process.exit(messages > 0 ? 0 : 1);
+  console.log(JSON.stringify({ file: path, messages, undecodable, last_log_time_ns: last.toString(), ended: stream.done(), error }));
+  process.exit(messages > 0 && undecodable === 0 ? 0 : 1);
 }

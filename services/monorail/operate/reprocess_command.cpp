@@ -26,6 +26,7 @@
 #include "../common/node_settings.hpp"
 #include "commands.hpp"
 #include "monorail/adapters/dds/capture_channels.hpp"
+#include "monorail/adapters/dds/capture_schemas.hpp"
 #include "monorail/adapters/dds/capture_targets.hpp"
 #include "monorail/adapters/dds/cdr.hpp"
 #include "monorail/adapters/track_files.hpp"
@@ -293,6 +294,19 @@ bool compare(const std::map<std::string, std::vector<const mcap::Message*>>& rec
   return same;
 }
 
+/// The schema an input channel is written with: the recorded one, but for a dispose or
+/// unregister recorded with the whole type's (before key holders), which decodes none of its
+/// messages: the key holder then.
+navigation::Result<dds::ChannelSchema> inputSchema(const mcap::Schema& recorded,
+                                                   const std::string& topic, dds::SampleKind kind) {
+  if (dds::schemaFitsKind(recorded.name, kind))
+    return dds::ChannelSchema{recorded.name, recorded.data};
+  const dds::TopicInfo* info = dds::projectTopicNamed(topic);
+  if (info == nullptr)
+    return navigation::Error{"'" + topic + "' is not one of the project's topics"};
+  return dds::channelSchemaOf(*info, kind);
+}
+
 /// The capture's inputs of the crane and the reprocessed outputs, with the recorded channels'
 /// metadata where there were any, and the crane's attachments.
 navigation::Result<navigation::Success> writeOutput(
@@ -318,8 +332,9 @@ navigation::Result<navigation::Success> writeOutput(
   std::map<std::uint16_t, std::uint16_t> input_channels;  // recorded id: written id
   for (const auto& [id, topic] : channels.inputs) {
     const mcap::Channel& channel = capture.channels.at(id);
-    const mcap::Schema& schema = capture.schemas.at(channel.schema_id);
-    auto schema_id = schemaOf(schema.name, schema.data);
+    auto schema = inputSchema(capture.schemas.at(channel.schema_id), topic, channels.kinds.at(id));
+    if (!schema) return schema.error();
+    auto schema_id = schemaOf(schema.value().name, schema.value().idl);
     if (!schema_id) return schema_id.error();
     auto written = writer.addChannel(schema_id.value(), channel.topic, "cdr", channel.metadata);
     if (!written) return written.error();
@@ -341,9 +356,9 @@ navigation::Result<navigation::Success> writeOutput(
       metadata["monorail.sample"] = "data";
     }
     metadata["monorail.reprocessed"] = "true";
-    const auto info = std::find_if(dds::projectTopics().begin(), dds::projectTopics().end(),
-                                   [&](const dds::TopicInfo& i) { return topic == i.name; });
-    auto schema_id = schemaOf(info->descriptor->m_typename, dds::projectIdl());
+    auto schema = dds::channelSchemaOf(*dds::projectTopicNamed(topic), dds::SampleKind::kData);
+    if (!schema) return schema.error();
+    auto schema_id = schemaOf(schema.value().name, schema.value().idl);
     if (!schema_id) return schema_id.error();
     auto channel = writer.addChannel(schema_id.value(), topic, "cdr", metadata);
     if (!channel) return channel.error();
