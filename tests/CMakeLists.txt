@@ -66,8 +66,9 @@ endif()
 gtest_discover_tests(dds_adapter_tests DISCOVERY_MODE PRE_TEST PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
-add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE monorail_adapters GTest::gtest_main)
+add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/report_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
+# The report's test writes its captures: the topics' CDR and MCAP.
+target_link_libraries(cli_tests PRIVATE monorail_adapters monorail_capture_dds GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE MONORAIL_TOOL="$<TARGET_FILE:monorail>")
 add_dependencies(cli_tests monorail)
 gtest_discover_tests(cli_tests DISCOVERY_MODE PRE_TEST)

@@ -22,6 +22,13 @@ namespace {
 
 constexpr double kNs = 1e-9;
 
+/// One stop: a target as dispatch set it, and the advice given for it until a target of the
+/// same id was set again.
+struct Stop {
+  monorail_StopTarget target;
+  std::vector<std::size_t> advisories;  ///< into CraneSeries::advisories, in the order received
+};
+
 /// One crane's series, in the order received.
 struct CraneSeries {
   std::int64_t t0_ns = 0;  ///< the first sample's time: plots start at 0 s
@@ -30,7 +37,7 @@ struct CraneSeries {
   std::vector<monorail_CraneTruth> truth;
   std::vector<monorail_RailFix> fixes;
   std::vector<monorail_StopAdvisory> advisories;
-  std::vector<monorail_StopTarget> targets;
+  std::vector<Stop> stops;
   std::map<std::string, monorail_ServiceStatus> last_status;  ///< by service
   /// Per pair of IMU samples, the paper's two-sample corrections: t, |coning|, |sculling|.
   std::vector<std::array<double, 3>> compensation;
@@ -82,6 +89,25 @@ bool take(std::vector<T>& into, const mcap::Message& m) {
   return true;
 }
 
+/// A target starts a stop of its own, even where its id is that of an earlier one.
+bool takeTarget(CraneSeries& s, const mcap::Message& m) {
+  auto target = dds::decode<monorail_StopTarget>(m.data);
+  if (!target) return false;
+  s.stops.push_back({*target.value(), {}});
+  return true;
+}
+
+/// An advisory belongs to the latest stop of its target id.
+bool takeAdvisory(CraneSeries& s, const mcap::Message& m) {
+  if (!take(s.advisories, m)) return false;
+  const monorail_StopAdvisory& advisory = s.advisories.back();
+  const auto stop = std::find_if(s.stops.rbegin(), s.stops.rend(), [&](const Stop& x) {
+    return std::string(x.target.target_id) == advisory.target_id;
+  });
+  if (stop != s.stops.rend()) stop->advisories.push_back(s.advisories.size() - 1);
+  return true;
+}
+
 /// Decodes what the report needs, by crane (the writer's partition).
 std::map<std::string, CraneSeries> collect(const mcap::Contents& capture, const std::string& only,
                                            std::uint64_t& undecodable) {
@@ -112,8 +138,8 @@ std::map<std::string, CraneSeries> collect(const mcap::Contents& capture, const 
     if (topic == "FusedPose") ok = take(s.poses, m);
     if (topic == "CraneTruth") ok = take(s.truth, m);
     if (topic == "RailFix") ok = take(s.fixes, m);
-    if (topic == "StopAdvisory") ok = take(s.advisories, m);
-    if (topic == "StopTarget") ok = take(s.targets, m);
+    if (topic == "StopAdvisory") ok = takeAdvisory(s, m);
+    if (topic == "StopTarget") ok = takeTarget(s, m);
     if (topic == "ImuBatch") {
       auto batch = dds::decode<monorail_ImuBatch>(m.data);
       ok = static_cast<bool>(batch);
@@ -134,6 +160,51 @@ double truthAt(const CraneSeries& s, std::int64_t t_ns) {
   const double f =
       static_cast<double>(t_ns - before->t_ns) / static_cast<double>(later->t_ns - before->t_ns);
   return before->chainage_m + f * (later->chainage_m - before->chainage_m);
+}
+
+/// Where the crane truly was at `t_ns`: between truth samples as truthAt, and after the last
+/// one where it stood there (below 1 mm/s), as it does at the end of a simulated run (its last
+/// poses come just after its last truth sample). NaN otherwise.
+double truthWhereStood(const CraneSeries& s, std::int64_t t_ns) {
+  constexpr double kStandingMps = 1e-3;
+  const double between = truthAt(s, t_ns);
+  if (std::isfinite(between) || s.truth.empty()) return between;
+  const monorail_CraneTruth& last = s.truth.back();
+  return t_ns >= last.t_ns && std::abs(last.speed_mps) < kStandingMps ? last.chainage_m
+                                                                      : std::nan("");
+}
+
+/// How a stop went, from the advice given for it with poses. Advice for want of poses
+/// (STOP_NO_POSE) comes from the advisor's wall clock once the navigation has gone quiet (at
+/// the end of every run): it says nothing of where the crane stopped.
+struct StopOutcome {
+  std::optional<std::int64_t> stopped_ns;       ///< the last entry into stop, held or overshoot
+  std::optional<std::int64_t> held_ns;          ///< the first advice of held
+  const monorail_StopAdvisory* last = nullptr;  ///< the last advice given with a pose
+  bool without_poses = false;                   ///< advice for want of poses came after it
+  double truth_less_target_m = std::nan("");    ///< at the last advice with a pose
+};
+
+StopOutcome outcomeOf(const CraneSeries& s, const Stop& stop) {
+  const auto stopped = [](const monorail_StopAdvisory& a) {
+    return a.phase >= monorail_STOP_STOP && a.phase <= monorail_STOP_OVERSHOOT;
+  };
+  StopOutcome outcome;
+  for (const std::size_t i : stop.advisories) {
+    const monorail_StopAdvisory& a = s.advisories[i];
+    if (a.phase == monorail_STOP_NO_POSE) {
+      outcome.without_poses = true;
+      continue;
+    }
+    if (stopped(a) && !(outcome.last && stopped(*outcome.last))) outcome.stopped_ns = a.t_ns;
+    if (!outcome.held_ns && a.phase == monorail_STOP_HELD) outcome.held_ns = a.t_ns;
+    outcome.last = &a;
+    outcome.without_poses = false;
+  }
+  if (outcome.last) {
+    outcome.truth_less_target_m = truthWhereStood(s, outcome.last->t_ns) - stop.target.chainage_m;
+  }
+  return outcome;
 }
 
 void writeSeries(const std::filesystem::path& dir, const CraneSeries& s) {
@@ -213,23 +284,14 @@ plot "advisory.tsv" using 1:2 with lines lw 2 title "distance to go (advisor)", 
      "pose.tsv" using 1:(-2*$3) axes x1y2 with lines dt 2 lc "grey" notitle
 )GNUPLOT";
 
-/// When the advisor last went into STOP, HELD or OVERSHOOT for the last target, s from the
+/// When the advisor last went into STOP, HELD or OVERSHOOT for the last stop, s from the
 /// start; the last pose's time without one.
 double stopTime(const CraneSeries& s) {
   const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
-  if (s.targets.empty()) return s.poses.empty() ? 0.0 : seconds(s.poses.back().t_ns);
-  const std::string last = s.targets.back().target_id;
-  const auto stopped = [](const monorail_StopAdvisory& a) {
-    return a.phase >= monorail_STOP_STOP && a.phase <= monorail_STOP_OVERSHOOT;
-  };
-  std::optional<double> entered;
-  bool before = false;
-  for (const auto& a : s.advisories) {
-    if (last != a.target_id) continue;
-    if (stopped(a) && !before) entered = seconds(a.t_ns);
-    before = stopped(a);
-  }
-  return entered.value_or(s.poses.empty() ? 0.0 : seconds(s.poses.back().t_ns));
+  const double last_pose_s = s.poses.empty() ? 0.0 : seconds(s.poses.back().t_ns);
+  if (s.stops.empty()) return last_pose_s;
+  const StopOutcome outcome = outcomeOf(s, s.stops.back());
+  return outcome.stopped_ns ? seconds(*outcome.stopped_ns) : last_pose_s;
 }
 
 navigation::Result<navigation::Success> plot(const std::filesystem::path& dir,
@@ -252,32 +314,43 @@ const char* phaseName(int phase) {
   return phase >= 0 && phase < 10 ? names[phase] : "?";
 }
 
+/// A number of the stops' table, or "-" where there is none.
+std::string cell(const char* format, double value) {
+  if (!std::isfinite(value)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+/// The stop's row of the table: how it went, as outcomeOf tells.
+std::string stopRow(const CraneSeries& s, const Stop& stop) {
+  const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
+  const StopOutcome outcome = outcomeOf(s, stop);
+  std::string phase = outcome.last ? phaseName(outcome.last->phase) : "-";
+  if (outcome.without_poses) phase = outcome.last ? phase + ", then no pose" : "no pose";
+  const auto time = [&](const std::optional<std::int64_t>& t_ns, const char* otherwise) {
+    return t_ns ? cell("%.2f", seconds(*t_ns)) : std::string(otherwise);
+  };
+  return "| " + std::string(stop.target.target_id) + " | " + cell("%.3f", stop.target.chainage_m) +
+         " | " + time(outcome.stopped_ns, "never") + " | " + time(outcome.held_ns, "never") +
+         " | " + phase + " | " +
+         cell("%.3f", outcome.last ? outcome.last->distance_to_go_m : std::nan("")) + " | " +
+         cell("%+.3f", outcome.truth_less_target_m) + " |\n";
+}
+
 void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s) {
   const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
   md << "## " << crane << "\n\n";
   md << "![chainage](" << crane << "/chainage.png)\n![stop](" << crane << "/stop.png)\n\n";
   md << "Messages:";
   for (const auto& [topic, n] : s.messages) md << " " << topic << " " << n << ";";
-  md << "\n\n### Stops\n\n| target | chainage, m | held at, s | phase at the end | distance to go, "
-        "m | "
-        "truth less target, m |\n|---|---:|---:|---|---:|---:|\n";
-  for (const auto& target : s.targets) {
-    std::optional<std::int64_t> held_ns;
-    const monorail_StopAdvisory* last = nullptr;
-    for (const auto& a : s.advisories) {
-      if (std::string(a.target_id) != target.target_id) continue;
-      last = &a;
-      if (!held_ns && a.phase == monorail_STOP_HELD) held_ns = a.t_ns;
-    }
-    const double truth = last ? truthAt(s, last->t_ns) : std::nan("");
-    char held[32] = "never";
-    if (held_ns) std::snprintf(held, sizeof held, "%.2f", seconds(*held_ns));
-    char row[256];
-    std::snprintf(row, sizeof row, "| %s | %.3f | %s | %s | %.3f | %+.3f |\n", target.target_id,
-                  target.chainage_m, held, last ? phaseName(last->phase) : "-",
-                  last ? last->distance_to_go_m : std::nan(""), truth - target.chainage_m);
-    md << row;
-  }
+  md << "\n\n### Stops\n\nEach target as set, with the advice given for it with poses: when the "
+        "crane last stopped (stop, held or overshoot), when it was first held, the last phase and "
+        "distance to go, and where the crane truly was then.\n\n"
+        "| target | chainage, m | stopped at, s | held at, s | phase at the end | distance to go, "
+        "m "
+        "| truth less target, m |\n|---|---:|---:|---:|---|---:|---:|\n";
+  for (const Stop& stop : s.stops) md << stopRow(s, stop);
   std::vector<double> errors;
   for (const auto& p : s.poses) {
     if (p.status == monorail_POSE_ALIGNING) continue;
