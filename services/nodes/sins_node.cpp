@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "monorail/adapters/dds/convert.hpp"
@@ -27,6 +28,7 @@ void SinsNode::restart() {
   run_id_ = 0;
   sequence_ = 0;
   last_aligning_ns_ = 0;
+  alignment_logged_ns_ = 0;
 }
 
 void SinsNode::onBatch(const monorail_ImuBatch& batch) {
@@ -118,7 +120,23 @@ void SinsNode::process() {
     monorail_NavState state;
     dds::toDdsAligning(settings_.crane_id, run_id_, 0, last_sample_.t_ns, state);
     publish_(state);
+    logAlignment();
   }
+}
+
+// Every 10 s of sensor time, how far the alignment has come: what an operator watching the
+// service's log (and deploy/run-cranes's progress) has of it, since no pose comes before.
+void SinsNode::logAlignment() {
+  constexpr std::int64_t kEvery_ns = 10'000'000'000;
+  if (last_sample_.t_ns < alignment_logged_ns_ + kEvery_ns) return;
+  alignment_logged_ns_ = last_sample_.t_ns;
+  // The alignment ends once its window spans align_s (InertialNavigator::align): from the run's
+  // first sample, which is its id, to the latest, and that sample's period.
+  const double done_s = navigation::secondsFromNanoseconds(
+      last_sample_.t_ns - static_cast<std::int64_t>(run_id_) + navigator_->samplePeriod_ns());
+  const double align_s = settings_.navigator.align_s;
+  spdlog::info("aligning: {:.0f} s of {:.0f} s, {:.0f} s left", done_s, align_s,
+               std::max(0.0, align_s - done_s));
 }
 
 void SinsNode::publish(const navigation::InertialOutput& output) {

@@ -50,6 +50,7 @@ class SinsNode {
   void onSample(const navigation::ImuSample& sample, std::uint64_t sequence);
   void accept(const navigation::ImuSample& sample);
   void process();
+  void logAlignment();
   void publish(const navigation::InertialOutput& output);
   void remember(std::uint64_t sequence, const navigation::EarthNavState& state);
   void takeLate(std::uint64_t sequence, const navigation::EarthNavState& corrected,
@@ -73,6 +74,7 @@ class SinsNode {
   std::uint64_t sequence_ = 0;
   std::uint64_t batch_sequence_ = 0;
   std::int64_t last_aligning_ns_ = 0;
+  std::int64_t alignment_logged_ns_ = 0;  ///< sensor time of the last alignment progress logged
 };
 
 }  // namespace monorail::nodes
