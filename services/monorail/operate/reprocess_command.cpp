@@ -370,108 +370,104 @@ navigation::Result<navigation::Success> writeOutput(
   return writer.finish();
 }
 
-}  // namespace
+/// Says what is wrong with the first ten input messages that do not decode; counts them all.
+class BadInputs {
+ public:
+  void note(const std::string& topic, const mcap::Message& m, const navigation::Error& e) {
+    if (++count_ > kSaid) return;
+    std::fprintf(stderr, "monorail reprocess: %s message %u (log time %llu ns): %s\n",
+                 topic.c_str(), m.sequence, static_cast<unsigned long long>(m.log_time_ns),
+                 e.message.c_str());
+  }
+  std::uint64_t count() const { return count_; }
 
-int runReprocess(const ReprocessOptions& options) {
-  auto capture = mcap::readAll(options.capture_path);
-  if (!capture) {
-    std::fprintf(stderr, "monorail reprocess: %s\n", capture.error().message.c_str());
-    return kExitBadInput;
-  }
-  const auto& summary = capture.value().summary;
-  if (!summary.problems.empty()) {
-    std::fprintf(stderr, "monorail reprocess: %s",
-                 mcap::describe(options.capture_path, summary.problems).c_str());
-  }
-  // The crane's configuration and survey: given, or carried by the capture.
-  std::string config_path = options.config_path;
-  TemporaryFolder attached;
-  if (config_path.empty()) {
-    auto extracted = attachedConfig(capture.value(), options.crane_id, attached.path());
-    if (!extracted) {
-      std::fprintf(stderr, "monorail reprocess: %s: %s\n", options.capture_path.c_str(),
-                   extracted.error().message.c_str());
-      return kExitBadInput;
-    }
-    config_path = extracted.value();
-  }
-  auto settings = loadSettings(config_path, options.crane_id);
-  if (!settings) {
-    std::fprintf(stderr, "monorail reprocess: %s: %s\n", config_path.c_str(),
-                 settings.error().message.c_str());
-    return kExitBadInput;
-  }
-  const std::string& crane = settings.value().crane_id;
-  const Channels channels = classify(capture.value(), crane);
-  const auto recorded = recordedOutputs(capture.value(), channels);
+ private:
+  static constexpr std::uint64_t kSaid = 10;
+  std::uint64_t count_ = 0;
+};
 
+/// Whether the message is a data sample of the crane's input `topic`.
+bool isDataInput(const Channels& channels, const mcap::Message& m, const std::string& topic) {
+  const auto in = channels.inputs.find(m.channel_id);
+  return in != channels.inputs.end() && in->second == topic &&
+         channels.kinds.at(m.channel_id) == dds::SampleKind::kData;
+}
+
+/// The run id of the first recorded NavState that decodes: the time of the first sample of
+/// the recorded SINS run, where reprocessing starts.
+std::optional<std::uint64_t> firstRunId(const mcap::Contents& capture, const Channels& channels) {
+  for (const mcap::Message& m : capture.messages) {
+    const auto out = channels.outputs.find(m.channel_id);
+    if (out == channels.outputs.end() || out->second != "NavState") continue;
+    if (auto state = dds::decode<monorail_NavState>(m.data)) return state.value()->run_id;
+  }
+  return std::nullopt;
+}
+
+/// The crane's recorded tag reads, in the order received.
+std::vector<dds::Decoded<monorail_RfidRead>> recordedReads(const mcap::Contents& capture,
+                                                           const Channels& channels,
+                                                           BadInputs& bad) {
   std::vector<dds::Decoded<monorail_RfidRead>> reads;
-  std::optional<std::uint64_t> first_run_id;
-  std::uint64_t bad_inputs = 0;
-  const auto bad = [&](const std::string& topic, const mcap::Message& m,
-                       const navigation::Error& e) {
-    if (++bad_inputs <= 10) {
-      std::fprintf(stderr, "monorail reprocess: %s message %u (log time %llu ns): %s\n",
-                   topic.c_str(), m.sequence, static_cast<unsigned long long>(m.log_time_ns),
-                   e.message.c_str());
-    }
-  };
-  for (const mcap::Message& m : capture.value().messages) {
-    if (const auto out = channels.outputs.find(m.channel_id); out != channels.outputs.end()) {
-      if (out->second == "NavState" && !first_run_id) {
-        if (auto state = dds::decode<monorail_NavState>(m.data))
-          first_run_id = state.value()->run_id;
-      }
-      continue;
-    }
-    const auto in = channels.inputs.find(m.channel_id);
-    if (in == channels.inputs.end()) continue;
-    if (in->second == "RfidRead" && channels.kinds.at(m.channel_id) == dds::SampleKind::kData) {
-      auto read = dds::decode<monorail_RfidRead>(m.data);
-      if (read)
-        reads.push_back(std::move(read).value());
-      else
-        bad(in->second, m, read.error());
-    }
+  for (const mcap::Message& m : capture.messages) {
+    if (!isDataInput(channels, m, "RfidRead")) continue;
+    auto read = dds::decode<monorail_RfidRead>(m.data);
+    if (read)
+      reads.push_back(std::move(read).value());
+    else
+      bad.note("RfidRead", m, read.error());
   }
+  return reads;
+}
 
-  Chain chain(settings.value());
-  chain.setReads(std::move(reads));
-  chain.setTargets(dds::timedTargets(capture.value(), crane));
-  std::size_t batches = 0, skipped = 0;
-  for (const mcap::Message& m : capture.value().messages) {
-    const auto in = channels.inputs.find(m.channel_id);
-    if (in == channels.inputs.end() || in->second != "ImuBatch" ||
-        channels.kinds.at(m.channel_id) != dds::SampleKind::kData) {
-      continue;
-    }
+struct BatchesFed {
+  std::size_t reprocessed = 0;
+  std::size_t skipped = 0;  ///< before the recorded SINS run's first sample
+};
+
+/// Feeds the chain the crane's recorded IMU batches in the order received, from the one where
+/// the recorded SINS run started.
+BatchesFed feedBatches(const mcap::Contents& capture, const Channels& channels,
+                       std::optional<std::uint64_t> first_run_id, Chain& chain, BadInputs& bad) {
+  BatchesFed fed;
+  for (const mcap::Message& m : capture.messages) {
+    if (!isDataInput(channels, m, "ImuBatch")) continue;
     auto batch = dds::decode<monorail_ImuBatch>(m.data);
     if (!batch) {
-      bad(in->second, m, batch.error());
+      bad.note("ImuBatch", m, batch.error());
       continue;
     }
     if (first_run_id && batch.value()->sensor_t_ns < static_cast<std::int64_t>(*first_run_id)) {
-      ++skipped;
+      ++fed.skipped;
       continue;
     }
     chain.onBatch(*batch.value(), m.log_time_ns);
-    ++batches;
+    ++fed.reprocessed;
   }
-  std::printf(
-      "crane %s: %zu IMU batches reprocessed (%zu before the SINS's first run left out), "
-      "%llu inputs undecodable, %llu rejected by the nodes\n",
-      crane.c_str(), batches, skipped, static_cast<unsigned long long>(bad_inputs),
-      static_cast<unsigned long long>(chain.rejected()));
-  const bool same = compare(recorded, chain.outputs());
-  if (!options.out_path.empty()) {
-    if (auto written =
-            writeOutput(options.out_path, capture.value(), channels, crane, chain.outputs());
-        !written) {
-      std::fprintf(stderr, "monorail reprocess: %s\n", written.error().message.c_str());
-      return kExitBadInput;
-    }
-  }
-  if (batches == 0) {
+  return fed;
+}
+
+/// The crane's configuration and survey: the one given, or the one the capture carries,
+/// written into `folder`.
+navigation::Result<std::string> configPathOf(const ReprocessOptions& options,
+                                             const mcap::Contents& capture,
+                                             const std::filesystem::path& folder) {
+  if (!options.config_path.empty()) return options.config_path;
+  auto extracted = attachedConfig(capture, options.crane_id, folder);
+  if (!extracted) return navigation::Error{options.capture_path + ": " + extracted.error().message};
+  return extracted;
+}
+
+int refuse(const std::string& why) {
+  std::fprintf(stderr, "monorail reprocess: %s\n", why.c_str());
+  return kExitBadInput;
+}
+
+/// The last word and the exit code: a capture without the crane's IMU reprocesses nothing,
+/// which --check counts as a difference.
+int verdict(const ReprocessOptions& options, const std::string& crane, const BatchesFed& fed,
+            bool same) {
+  if (fed.reprocessed == 0) {
     std::fprintf(stderr, "monorail reprocess: %s: no ImuBatch of crane '%s'\n",
                  options.capture_path.c_str(), crane.c_str());
     return options.check ? kExitDifferent : kExitOk;
@@ -479,6 +475,43 @@ int runReprocess(const ReprocessOptions& options) {
   std::printf("%s\n",
               same ? "identical to the recorded outputs" : "DIFFERENT from the recorded outputs");
   return options.check && !same ? kExitDifferent : kExitOk;
+}
+
+}  // namespace
+
+int runReprocess(const ReprocessOptions& options) {
+  auto capture = mcap::readAll(options.capture_path);
+  if (!capture) return refuse(capture.error().message);
+  const auto& problems = capture.value().summary.problems;
+  if (!problems.empty()) {
+    std::fprintf(stderr, "monorail reprocess: %s",
+                 mcap::describe(options.capture_path, problems).c_str());
+  }
+  TemporaryFolder attached;
+  auto config_path = configPathOf(options, capture.value(), attached.path());
+  if (!config_path) return refuse(config_path.error().message);
+  auto settings = loadSettings(config_path.value(), options.crane_id);
+  if (!settings) return refuse(config_path.value() + ": " + settings.error().message);
+  const std::string& crane = settings.value().crane_id;
+  const Channels channels = classify(capture.value(), crane);
+
+  BadInputs bad;
+  Chain chain(settings.value());
+  chain.setReads(recordedReads(capture.value(), channels, bad));
+  chain.setTargets(dds::timedTargets(capture.value(), crane));
+  const BatchesFed fed =
+      feedBatches(capture.value(), channels, firstRunId(capture.value(), channels), chain, bad);
+  std::printf(
+      "crane %s: %zu IMU batches reprocessed (%zu before the SINS's first run left out), "
+      "%llu inputs undecodable, %llu rejected by the nodes\n",
+      crane.c_str(), fed.reprocessed, fed.skipped, static_cast<unsigned long long>(bad.count()),
+      static_cast<unsigned long long>(chain.rejected()));
+  const bool same = compare(recordedOutputs(capture.value(), channels), chain.outputs());
+  if (!options.out_path.empty()) {
+    auto written = writeOutput(options.out_path, capture.value(), channels, crane, chain.outputs());
+    if (!written) return refuse(written.error().message);
+  }
+  return verdict(options, crane, fed, same);
 }
 
 }  // namespace monorail::tool
