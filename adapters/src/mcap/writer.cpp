@@ -216,14 +216,28 @@ navigation::Result<navigation::Success> Writer::finish() {
   if (finished_) return navigation::Success{};
   finished_ = true;
   auto closed = closeChunk();
+  // The data end, then the summary: its offsets say where it lies, just after the data end.
+  std::vector<std::uint8_t> end = dataEndRecord();
+  const std::vector<std::uint8_t> summary = summarySection(file_offset_ + end.size());
+  end.insert(end.end(), summary.begin(), summary.end());
+  auto written = writeOut(end);
+  auto file_closed = closeFile();
+  if (!closed) return closed;
+  if (!written) return written;
+  return file_closed;
+}
+
+/// The data end record: the CRC of all written before it.
+std::vector<std::uint8_t> Writer::dataEndRecord() const {
   std::vector<std::uint8_t> end;
   Encoder e(end);
-  std::size_t at = e.beginRecord(detail::kDataEnd);
+  const std::size_t at = e.beginRecord(detail::kDataEnd);
   e.u32(data_crc_);
   e.endRecord(at);
+  return end;
+}
 
-  // The summary: each group's place goes into a summary offset record.
-  const std::uint64_t summary_start = file_offset_ + end.size();
+std::vector<std::uint8_t> Writer::summarySection(std::uint64_t summary_start) const {
   std::vector<std::uint8_t> summary;
   Encoder s(summary);
   struct Group {
@@ -231,19 +245,43 @@ navigation::Result<navigation::Success> Writer::finish() {
     std::uint64_t start, length;
   };
   std::vector<Group> groups;
-  const auto group = [&](std::uint8_t opcode, std::size_t from) {
+  // Each kind of record a group, where it has any, whose place a summary offset gives.
+  const auto group = [&](detail::Opcode opcode, const auto& encodeRecords) {
+    const std::size_t from = summary.size();
+    encodeRecords();
     if (summary.size() > from)
       groups.push_back({opcode, summary_start + from, summary.size() - from});
   };
-  std::size_t from = summary.size();
-  for (const Schema& schema : schemas_) encodeSchema(s, schema);
-  group(detail::kSchema, from);
-  from = summary.size();
-  for (const Channel& channel : channels_) encodeChannel(s, channel);
-  group(detail::kChannel, from);
-  from = summary.size();
+  group(detail::kSchema, [&] {
+    for (const Schema& schema : schemas_) encodeSchema(s, schema);
+  });
+  group(detail::kChannel, [&] {
+    for (const Channel& channel : channels_) encodeChannel(s, channel);
+  });
+  group(detail::kChunkIndex, [&] { encodeChunkIndexes(s); });
+  group(detail::kAttachmentIndex, [&] { encodeAttachmentIndexes(s); });
+  group(detail::kStatistics, [&] { encodeStatistics(s); });
+  const std::uint64_t summary_offset_start = summary_start + summary.size();
+  for (const Group& g : groups) {
+    const std::size_t at = s.beginRecord(detail::kSummaryOffset);
+    s.u8(g.opcode);
+    s.u64(g.start);
+    s.u64(g.length);
+    s.endRecord(at);
+  }
+  // The footer's CRC covers the summary up to and including the footer's own two offsets.
+  s.u8(detail::kFooter);
+  s.u64(20);
+  s.u64(summary_start);
+  s.u64(summary_offset_start);
+  s.u32(detail::crc32(0, summary));
+  s.bytes(detail::kMagic);
+  return summary;
+}
+
+void Writer::encodeChunkIndexes(Encoder& s) const {
   for (const ChunkIndexEntry& index : chunk_indexes_) {
-    at = s.beginRecord(detail::kChunkIndex);
+    const std::size_t at = s.beginRecord(detail::kChunkIndex);
     s.u64(index.start_ns);
     s.u64(index.end_ns);
     s.u64(index.offset);
@@ -259,10 +297,11 @@ navigation::Result<navigation::Success> Writer::finish() {
     s.u64(index.uncompressed_size);
     s.endRecord(at);
   }
-  group(detail::kChunkIndex, from);
-  from = summary.size();
+}
+
+void Writer::encodeAttachmentIndexes(Encoder& s) const {
   for (const AttachmentIndexEntry& index : attachment_indexes_) {
-    at = s.beginRecord(detail::kAttachmentIndex);
+    const std::size_t at = s.beginRecord(detail::kAttachmentIndex);
     s.u64(index.offset);
     s.u64(index.length);
     s.u64(index.log_time_ns);
@@ -272,9 +311,10 @@ navigation::Result<navigation::Success> Writer::finish() {
     s.string(index.media_type);
     s.endRecord(at);
   }
-  group(detail::kAttachmentIndex, from);
-  from = summary.size();
-  at = s.beginRecord(detail::kStatistics);
+}
+
+void Writer::encodeStatistics(Encoder& s) const {
+  const std::size_t at = s.beginRecord(detail::kStatistics);
   s.u64(message_count_);
   s.u16(static_cast<std::uint16_t>(schemas_.size()));
   s.u32(static_cast<std::uint32_t>(channels_.size()));
@@ -289,29 +329,12 @@ navigation::Result<navigation::Success> Writer::finish() {
     s.u64(count);
   }
   s.endRecord(at);
-  group(detail::kStatistics, from);
-  const std::uint64_t summary_offset_start = summary_start + summary.size();
-  for (const Group& g : groups) {
-    at = s.beginRecord(detail::kSummaryOffset);
-    s.u8(g.opcode);
-    s.u64(g.start);
-    s.u64(g.length);
-    s.endRecord(at);
-  }
-  // The footer's CRC covers the summary up to and including the footer's own two offsets.
-  s.u8(detail::kFooter);
-  s.u64(20);
-  s.u64(summary_start);
-  s.u64(summary_offset_start);
-  s.u32(detail::crc32(0, summary));
-  s.bytes(detail::kMagic);
-  end.insert(end.end(), summary.begin(), summary.end());
-  auto written = writeOut(end);
+}
+
+navigation::Result<navigation::Success> Writer::closeFile() {
   const bool flushed =
       std::fflush(file_) == 0 && (!options_.sync_chunks || ::fdatasync(fileno(file_)) == 0);
   const bool file_closed = std::fclose(file_) == 0;
-  if (!closed) return closed;
-  if (!written) return written;
   if (!flushed || !file_closed) return navigation::Error{systemError("cannot close", path_)};
   return navigation::Success{};
 }

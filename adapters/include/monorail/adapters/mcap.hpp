@@ -22,6 +22,10 @@
 
 namespace monorail::mcap {
 
+namespace detail {
+class Encoder;
+}
+
 struct Schema {
   std::uint16_t id = 0;
   std::string name;      ///< the type's fully qualified name, e.g. monorail::FusedPose
@@ -101,6 +105,16 @@ class Writer {
   Writer(std::FILE* file, std::string path, const WriterOptions& options);
   navigation::Result<navigation::Success> writeOut(const std::vector<std::uint8_t>& bytes);
   navigation::Result<navigation::Success> writeChunkRecord();
+  std::vector<std::uint8_t> dataEndRecord() const;
+  /// The summary section, to lie at `summary_start` in the file: schemas, channels, chunk
+  /// indexes, attachment indexes and statistics, a summary offset for each group, the footer
+  /// and the closing magic.
+  std::vector<std::uint8_t> summarySection(std::uint64_t summary_start) const;
+  void encodeChunkIndexes(detail::Encoder& e) const;
+  void encodeAttachmentIndexes(detail::Encoder& e) const;
+  void encodeStatistics(detail::Encoder& e) const;
+  /// Flushes (and syncs, with sync_chunks) and closes the file.
+  navigation::Result<navigation::Success> closeFile();
 
   struct ChunkIndexEntry {
     std::uint64_t start_ns, end_ns, offset, length, compressed_size, uncompressed_size;
