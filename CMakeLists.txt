@@ -47,7 +47,12 @@ monorail_keep_out_of_the_laboratory(
   "${PROJECT_SOURCE_DIR}/services/dispatch"
   "${PROJECT_SOURCE_DIR}/services/record"
   "${PROJECT_SOURCE_DIR}/services/replay"
-  "${PROJECT_SOURCE_DIR}/services/monorail/operate")
+  "${PROJECT_SOURCE_DIR}/services/monorail/operate"
+  "${PROJECT_SOURCE_DIR}/services/monorail/commands.hpp")
+monorail_link_out_of_the_laboratory(
+  monorail_navigation monorail_adapters monorail_dds monorail_mcap monorail_capture_dds
+  monorail_nodes monorail_service monorail-imu monorail-sins monorail-rfid-fusion
+  monorail-stop-advisor monorail-dispatch monorail-record monorail-replay)
 # What an integrator starts from: plain C on Cyclone DDS and idl/monorail.idl alone.
 add_subdirectory(deploy/examples/dispatch-client)
 

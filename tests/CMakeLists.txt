@@ -58,6 +58,9 @@ gtest_discover_tests(capture_codec_tests DISCOVERY_MODE PRE_TEST)
 # since the plain and the sanitized suites may run at once.
 add_executable(dds_adapter_tests adapters/dds_listener_test.cpp)
 target_link_libraries(dds_adapter_tests PRIVATE monorail_dds GTest::gtest_main)
+# Its participant names the loopback configuration itself: run by hand, it still stays on lo.
+target_compile_definitions(dds_adapter_tests PRIVATE
+  MONORAIL_LOOPBACK_CONFIG="file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 if(MONORAIL_SANITIZE)
   target_compile_definitions(dds_adapter_tests PRIVATE MONORAIL_TEST_DOMAIN=25)
 else()

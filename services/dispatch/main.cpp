@@ -1,10 +1,11 @@
-// monorail-dispatch: the small dispatch client an integrator copies. It sets a StopTarget for a
-// crane (transient-local: an advisor that starts later still gets it), prints the advisories
-// it receives as their phase changes and every --every seconds of sensor time, and disposes the
-// target when the stop is over: held in tolerance or overshot for --settle seconds of sensor time,
-// or stopped unconfirmed for
-// --unconfirmed seconds (the crane may still be braking, or about to creep on from short of
-// the target); or at --seconds of wall time; or at once with --cancel. Exit code 0 when held in
+// monorail-dispatch: the project's own dispatch of one stop (an integrator starts from
+// deploy/examples/dispatch-client, on the IDL alone). It sets a StopTarget for a crane
+// (transient-local: an advisor that starts later still gets it), prints the advisories it
+// receives as their phase changes and every --every seconds of sensor time, and disposes the
+// target when the stop is over: held in tolerance or overshot for --settle seconds of sensor
+// time, or stopped unconfirmed for --unconfirmed seconds (the crane may still be braking, or
+// about to creep on from short of the target); or at --seconds of wall time; or at once with
+// --cancel. Exit code 0 when held in
 // tolerance, 3 otherwise.
 #include <chrono>
 #include <cstdio>

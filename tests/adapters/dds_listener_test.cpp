@@ -37,7 +37,7 @@ monorail_RfidRead readNumbered(const std::string& crane, std::uint64_t sequence)
 class DataListenerTest : public ::testing::Test {
  protected:
   DataListenerTest()
-      : participant_(kDomain, ""),
+      : participant_(kDomain, MONORAIL_LOOPBACK_CONFIG),
         crane_(craneOfThisTest()),
         writer_(participant_, crane_),
         reader_(participant_, crane_) {}

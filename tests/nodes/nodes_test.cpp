@@ -50,6 +50,8 @@ class StandingCrane {
   }
   /// Batch numbers lost on the way while the samples go on.
   void skipNumbers(std::uint64_t batches) { sequence_ += batches; }
+  /// Samples the device never sent, the batches' numbers going on.
+  void skipSamples(std::int64_t samples) { k_ += samples; }
   /// Samples the device never sent, numbers and all.
   void skipTime(std::uint64_t batches) {
     sequence_ += batches;
@@ -136,18 +138,19 @@ TEST(SinsNodeTest, AlignsForItsWindowThenPublishesEveryUpdateInSequence) {
   // GIVEN a standing crane's exact IMU, WHEN 8 s of batches come
   Chain chain;
   chain.run_s(8.0);
-  // THEN one alignment result after 5 s, then the updates numbered 1, 2, 3 ... with no gap.
-  EXPECT_GT(countMode(chain.states_, monorail_NAV_ALIGNING), 0);
-  EXPECT_EQ(countMode(chain.states_, monorail_NAV_ALIGNED), 1);
+  // THEN an aligning state each second of sensor time within the 5 s window, the alignment's
+  // result at its end as update 1, then the updates 2, 3, ... with no gap.
+  EXPECT_EQ(countMode(chain.states_, monorail_NAV_ALIGNING), 4);
+  ASSERT_EQ(countMode(chain.states_, monorail_NAV_ALIGNED), 1);
   std::uint64_t expected = 0;
-  std::int64_t first_update_ns = 0;
   for (const auto& state : chain.states_) {
-    if (state.mode != monorail_NAV_NAVIGATING) continue;
-    if (first_update_ns == 0) first_update_ns = state.t_ns;
-    EXPECT_GT(state.sequence_number, expected);
+    if (state.mode == monorail_NAV_ALIGNING) continue;
+    EXPECT_EQ(state.sequence_number, expected + 1);
     expected = state.sequence_number;
+    if (state.mode == monorail_NAV_ALIGNED) {
+      EXPECT_EQ(state.t_ns, 5'000'000'000);
+    }
   }
-  EXPECT_GE(first_update_ns, 5'000'000'000);
   // The interpolated compensation (the default) updates at every sample: 100 a second over the
   // 3 s after alignment, less the samples it holds back for its look-ahead.
   const int updates = countMode(chain.states_, monorail_NAV_NAVIGATING);
@@ -176,15 +179,33 @@ TEST(SinsNodeTest, IgnoresAnotherCranesBatchesAndCountsDuplicatesAndLostNumbers)
   EXPECT_EQ(chain.sins_.runId(), run);
 }
 
-TEST(SinsNodeTest, AlignsAnewAfterAGapTooLongToBridge) {
+TEST(SinsNodeTest, BridgesAGapOfUpToMaxBridgedSamplesAndAlignsAnewAfterALongerOne) {
+  // The default max_bridged_samples is 20: a gap of 20 missing samples is bridged, one of 21
+  // starts a new alignment.
+  for (const int missing : {20, 21}) {
+    Chain chain;
+    chain.run_s(6.0);
+    const std::uint64_t run = chain.sins_.runId();
+    chain.crane_.skipSamples(missing);
+    chain.run_s(1.0);
+    if (missing == 20) {
+      EXPECT_EQ(chain.sins_.runId(), run);
+      EXPECT_EQ(chain.states_.back().mode, monorail_NAV_NAVIGATING);
+    } else {
+      EXPECT_NE(chain.sins_.runId(), run);
+      EXPECT_EQ(chain.states_.back().mode, monorail_NAV_ALIGNING);
+    }
+  }
+}
+
+TEST(SinsNodeTest, TakesABatchOfNumbersLostAndTimeMissingAsANewAlignment) {
   Chain chain;
   chain.run_s(6.0);
   const std::uint64_t run = chain.sins_.runId();
-  // 0.3 s of samples missing: far beyond the 20 samples a gap may be bridged over.
-  chain.crane_.skipTime(3);
+  chain.crane_.skipTime(3);  // 3 batches, 30 samples, never sent
   chain.run_s(1.0);
+  EXPECT_EQ(chain.sins_report_.samples_lost, 3u);
   EXPECT_NE(chain.sins_.runId(), run);
-  EXPECT_EQ(chain.states_.back().mode, monorail_NAV_ALIGNING);
 }
 
 TEST(SinsNodeTest, RejectsABatchWithANonFiniteIncrement) {
@@ -215,12 +236,16 @@ TEST(FusionNodeTest, AnswersEveryUpdateAtOnceAndHoldsAStandingCraneWhereItStands
   for (std::size_t i = 0; i < chain.poses_.size(); ++i) {
     EXPECT_EQ(chain.poses_[i].sequence_number, chain.corrections_[i].sequence_number);
   }
-  // Exact increments: the solution stays at the stand within its own 3-sigma bound, and its
-  // sigma is no looser than the stand's survey, since nothing but time has passed.
-  const monorail_FusedPose& last = chain.poses_.back();
-  EXPECT_EQ(last.status, monorail_POSE_NAVIGATING);
-  EXPECT_NEAR(last.chainage_m, kStand_m, 3.0 * last.sigma_chainage_m);
-  EXPECT_LE(last.sigma_chainage_m, standingNavigator().init_chainage_sigma_m + 1e-3);
+  // Exact increments of a standing IMU: every solution lies on the stand to rounding (measured
+  // 1.6e-10 m; a micrometre leaves room for other compilers, a millimetre's regression fails).
+  // Standing, the zero-velocity updates keep the sigma at the stand's survey: it grows by
+  // process noise only (measured 1e-6 m in 3 s).
+  for (const monorail_FusedPose& pose : chain.poses_) {
+    EXPECT_EQ(pose.status, monorail_POSE_NAVIGATING);
+    EXPECT_NEAR(pose.chainage_m, kStand_m, 1e-6);
+  }
+  EXPECT_NEAR(chain.poses_.back().sigma_chainage_m, standingNavigator().init_chainage_sigma_m,
+              1e-5);
   EXPECT_EQ(chain.fusion_report_.samples_rejected, 0u);
 }
 

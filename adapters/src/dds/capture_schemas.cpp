@@ -51,13 +51,11 @@ std::optional<std::string> memberType(const std::uint32_t* adr) {
   }
 }
 
-/// The extensibility annotation of the type, from its first instruction: a delimited (DLC) or
-/// parameter-list (PLC) header, or neither.
-const char* extensibilityOf(const dds_topic_descriptor_t& descriptor) {
+/// Whether the type is @final, from its first instruction: neither a delimited (DLC) nor a
+/// parameter-list (PLC) header.
+bool isFinal(const dds_topic_descriptor_t& descriptor) {
   const std::uint32_t first = descriptor.m_ops[0];
-  if (DDS_OP(first) == DDS_OP_DLC) return "@appendable";
-  if (DDS_OP(first) == DDS_OP_PLC) return "@mutable";
-  return "@final";
+  return DDS_OP(first) != DDS_OP_DLC && DDS_OP(first) != DDS_OP_PLC;
 }
 
 /// The key holder of the topic's type, in its module, as IDL that stands alone (its members'
@@ -68,6 +66,12 @@ navigation::Result<std::string> keyHolderIdl(const TopicInfo& topic) {
   const std::vector<std::string> scope = scopedName(descriptor.m_typename);
   if (descriptor.m_nkeys == 0) {
     return navigation::Error{std::string(descriptor.m_typename) + " has no key to hold"};
+  }
+  // How Cyclone frames the key-only sample of an @appendable or @mutable type, and which member
+  // ids a @mutable key holder would keep, is not checked against a reader: refused until it is.
+  if (!isFinal(descriptor)) {
+    return navigation::Error{std::string(descriptor.m_typename) +
+                             ": not @final, and a key holder is described for @final types only"};
   }
   std::string members;
   for (std::uint32_t k = 0; k < descriptor.m_nkeys; ++k) {
@@ -89,8 +93,8 @@ navigation::Result<std::string> keyHolderIdl(const TopicInfo& topic) {
   std::string idl = "// The key holder of " + std::string(descriptor.m_typename) +
                     " (DDS-XTypes 1.3, 7.6.8): what its disposes and unregisters carry.\n";
   for (std::size_t i = 0; i + 1 < scope.size(); ++i) idl += "module " + scope[i] + " {\n";
-  idl += std::string("  ") + extensibilityOf(descriptor) + "\n  struct " + scope.back() +
-         kKeyHolderSuffix + " {\n" + members + "  };\n";
+  idl += std::string("  @final\n  struct ") + scope.back() + kKeyHolderSuffix + " {\n" + members +
+         "  };\n";
   for (std::size_t i = 0; i + 1 < scope.size(); ++i) idl += "};\n";
   return idl;
 }

@@ -224,7 +224,7 @@ navigation::Result<navigation::Success> readTrack(const std::string& path, const
   return r.finish();
 }
 
-/// Puts "FILE:LINE: " before a core validation message "section.key: ...", with the line of
+/// Puts "FILE:LINE: " before a validation message of the simulation "section.key: ...", with the line of
 /// the key if the file has it, else of the nearest enclosing table.
 navigation::Error locate(const std::string& path, const toml::table& root,
                          const std::string& message) {

@@ -23,7 +23,8 @@ struct TrackNavigatorConfig {
     /// From neighbouring samples (interpolated_compensation.hpp), an update every sample. Free
     /// inertial under the crane's vibration at 100 Hz it drifts 4 mm in 200 s with a perfect
     /// IMU, against 0.4 m for the paper's two-sample algorithm; in the stop trial it measured
-    /// better than the paper's on every figure (docs/decisions/0001-interpolated-compensation-by-default.md).
+    /// better than the paper's on every figure
+    /// (docs/decisions/0001-interpolated-compensation-by-default.md).
     kInterpolated,
     kPaper,  ///< the paper's N-sub-sample algorithm
   };
@@ -42,8 +43,9 @@ struct TrackNavigatorConfig {
   /// What the model has no state for (the compensation's residual under vibration, the rail
   /// constraints' noise correlated over seconds) shows as a slowly changing specific-force
   /// error: a random walk of the accelerometer biases per metre travelled, (m/s^2)^2/m. Swept
-  /// on the stop trial (docs/decisions/0010-accelerometer-bias-walk-2e-12.md): from 2e-11 down to 2e-12 every figure improved and
-  /// the NEES rose from 0.61 to 0.80; at 1e-12 the sparse tags' trial made a false claim.
+  /// on the stop trial (docs/decisions/0010-accelerometer-bias-walk-2e-12.md): from 2e-11 down
+  /// to 2e-12 every figure improved and the NEES rose from 0.61 to 0.80; at 1e-12 the sparse
+  /// tags' trial made a false claim.
   double vibration_bias_walk = 2e-12;
 
   // The rail's constraints. The cab sways and heaves on its suspension and the rail lies off

@@ -3,12 +3,12 @@
 // schema (Foxglove's @foxglove/omgidl-serialization) needs to read every message of it.
 //
 // A data sample is the whole type. A dispose or unregister carries the key only: Cyclone
-// serialises it as the type's key members in declaration order, in XCDR2 (encapsulation
-// 0x0006/0x0007), framed by the type's own extensibility (nothing for @final). Its channel
-// declares the type's key holder (DDS-XTypes 1.3, 7.6.8): a struct of the key members alone,
-// named after the type (monorail::StopTargetKeyHolder), of the type's extensibility, made from
-// the type's descriptor (the serialiser's own account of the keys): a few lines of IDL that
-// stand alone.
+// serialises a @final type's key members in declaration order, in XCDR2 (encapsulation
+// 0x0006/0x0007), with no header. Its channel declares the type's key holder (DDS-XTypes 1.3,
+// 7.6.8): a @final struct of the key members alone, named after the type
+// (monorail::StopTargetKeyHolder), made from the type's descriptor (the serialiser's own
+// account of the keys): a few lines of IDL that stand alone. Every project type is @final;
+// another is refused, as its key-only framing is not checked against a reader.
 #include <string>
 
 #include "monorail/adapters/dds/raw_cdr.hpp"

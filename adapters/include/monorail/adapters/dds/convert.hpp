@@ -1,6 +1,6 @@
 #pragma once
-// One conversion per topic between the generated IDL types and the core's. What comes in is
-// checked: a sample with a non-finite number, an unterminated or empty key, or a sequence out
+// One conversion per topic between the generated IDL types and the navigation's. What comes in
+// is checked: a sample with a non-finite number, an unterminated or empty key, or a sequence out
 // of bounds is an error that names the topic, the crane and the sequence number.
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Scenario files (TOML) for the simulator. Every key has the default of the core's structs and
+// Scenario files (TOML) for the simulator. Every key has the default of the simulation's structs and
 // is checked: a wrong type, an unknown key or a value out of range stops the load with
 // "FILE:LINE: section.key: what was expected".
 #include <string>
