@@ -96,7 +96,6 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
   navigation::TrackNavigatorConfig navigator_config = config.navigator;
   navigator_config.init_chainage_m = start_m;
   navigator_config.align_s = scenario.motion.start_dwell_s;
-  navigator_config.hang_m = scenario.hang_m;
   navigation::TrackNavigator navigator(map, navigator_config);
   navigation::StopAdvisor advisor(map, config.advisor);
   advisor.setTarget(target);

@@ -64,12 +64,16 @@ int runCompare(const CompareOptions& options);
 struct FuseOptions {
   std::string imu_path;
   std::string rfid_path;
-  std::string track_path;
-  std::string tags_path;
-  double init_chainage_m = 0.0;
-  double align_s = 300.0;
-  std::string compensation = "interpolated";  ///< or "paper"
-  int subsamples = 2;                         ///< of the paper's algorithm
+  /// A crane's configuration: the navigation as its services run it ([navigation]). Each of
+  /// the options below, when given, takes the place of its key; without a file they are the
+  /// template's defaults, and the track, tags and stand must be given.
+  std::optional<std::string> config_path;
+  std::optional<std::string> track_path;
+  std::optional<std::string> tags_path;
+  std::optional<double> init_chainage_m;
+  std::optional<double> align_s;
+  std::optional<std::string> compensation;  ///< interpolated or paper
+  std::optional<int> subsamples;            ///< of the paper's algorithm
   std::string out_path;
   std::optional<std::string> events_path;  ///< fixes and tag events (CSV)
 };
@@ -77,10 +81,14 @@ int runFuse(const FuseOptions& options);
 
 struct StopTrialOptions {
   std::string scenario_path;
+  /// What the crane's commissioning knows, as its services read it: [navigation] for the
+  /// filter, [advisor] for crane control's answer; without it the template's defaults. Never
+  /// the scenario's crane, which is the simulator's hidden truth.
+  std::optional<std::string> config_path;
   int runs = 50;
   std::uint64_t seed = 1;
   double tolerance_m = 0.1;
-  std::string compensation = "interpolated";  ///< or "paper"
+  std::optional<std::string> compensation;  ///< interpolated or paper, instead of the file's
   int threads = 2;
   std::string summary_path;
 };

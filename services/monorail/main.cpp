@@ -82,12 +82,12 @@ void addFuse(CLI::App& app, monorail::tool::FuseOptions& options) {
       app.add_subcommand("fuse", "Track-constrained fusion of an IMU file with RFID tag fixes");
   fuse->add_option("--imu", options.imu_path, "IMU increments (CSV)")->required();
   fuse->add_option("--rfid", options.rfid_path, "RFID reads (CSV)")->required();
-  fuse->add_option("--track", options.track_path, "surveyed track (CSV)")->required();
-  fuse->add_option("--tags", options.tags_path, "surveyed tags (CSV)")->required();
-  fuse->add_option("--init-chainage", options.init_chainage_m, "where the crane stands, m")
-      ->required();
-  fuse->add_option("--align", options.align_s, "align on the first SECONDS, standing still")
-      ->required();
+  fuse->add_option("--config", options.config_path,
+                   "a crane's configuration (TOML): its [navigation], as the services run it");
+  fuse->add_option("--track", options.track_path, "surveyed track (CSV), instead of the file's");
+  fuse->add_option("--tags", options.tags_path, "surveyed tags (CSV), instead of the file's");
+  fuse->add_option("--init-chainage", options.init_chainage_m, "where the crane stands, m");
+  fuse->add_option("--align", options.align_s, "align on the first SECONDS, standing still");
   fuse->add_option("--compensation", options.compensation,
                    "coning and sculling: interpolated (default) or paper")
       ->check(CLI::IsMember({"interpolated", "paper"}));
@@ -101,6 +101,8 @@ void addFuse(CLI::App& app, monorail::tool::FuseOptions& options) {
 void addStopTrial(CLI::App& app, monorail::tool::StopTrialOptions& options) {
   CLI::App* trial = app.add_subcommand("stop-trial", "Closed-loop parking stops on the simulator");
   trial->add_option("--scenario", options.scenario_path, "scenario file (TOML)")->required();
+  trial->add_option("--config", options.config_path,
+                    "the crane's configuration (TOML): what its commissioning knows");
   trial->add_option("--runs", options.runs, "number of stops")->check(CLI::Range(1, 100000));
   trial->add_option("--seed", options.seed, "random seed")->required();
   trial->add_option("--tolerance", options.tolerance_m, "stop tolerance, m (default 0.1)")

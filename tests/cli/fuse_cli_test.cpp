@@ -54,6 +54,63 @@ TEST(FuseCli, FusesASimulatedRunAndReportsItsFixes) {
             std::count(fused.begin(), fused.end(), '\n') * 11 / 20);
 }
 
+/// A crane's configuration as the services read it, for the short run in `sim`: the survey's
+/// files relative to the configuration's folder, as deploy/config/crane.toml has them.
+std::string craneConfiguration(const std::string& align_s, const std::string& extra = "") {
+  return "[service]\ncrane_id = \"crane-1\"\n[navigation]\ntrack_csv = \"sim/track.csv\"\n"
+         "tags_csv = \"sim/tags.csv\"\ninit_chainage_m = 10.0\nalign_s = " +
+         align_s + "\n" + extra;
+}
+
+TEST(FuseCli, TakesTheCranesConfigurationAsItsServicesDo) {
+  testing::ScratchDirectory dir;
+  ASSERT_TRUE(simulateShortRun(dir));
+  const std::string sim = dir.path("sim");
+  const std::string io = " --imu " + sim + "/imu.csv --rfid " + sim + "/rfid.csv";
+  ASSERT_EQ(runTool(fuseArguments(sim, dir.path("by-options.csv"))).exit_code, 0);
+  // The same navigation from the crane's file: the same solution, byte for byte.
+  const std::string config = dir.file("crane.toml", craneConfiguration("30.0"));
+  ToolRun run = runTool("fuse --config " + config + io + " --out " + dir.path("by-file.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(readFile(dir.path("by-file.csv")), readFile(dir.path("by-options.csv")));
+  // An option given takes the place of its key.
+  const std::string long_align = dir.file("long.toml", craneConfiguration("300.0"));
+  run = runTool("fuse --config " + long_align + io + " --align 30 --out " + dir.path("over.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(readFile(dir.path("over.csv")), readFile(dir.path("by-options.csv")));
+  // The file's navigation is the services': its hang below the rail changes the solution.
+  const std::string hang = dir.file("hang.toml", craneConfiguration("30.0", "hang_m = 1.0\n"));
+  run = runTool("fuse --config " + hang + io + " --out " + dir.path("hang.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(readFile(dir.path("hang.csv")), readFile(dir.path("by-options.csv")));
+}
+
+TEST(FuseCli, RefusesABadConfigurationNamingFileAndKey) {
+  testing::ScratchDirectory dir;
+  ASSERT_TRUE(simulateShortRun(dir));
+  const std::string sim = dir.path("sim");
+  const std::string io =
+      " --imu " + sim + "/imu.csv --rfid " + sim + "/rfid.csv --out " + dir.path("fused.csv");
+  const std::string unknown =
+      dir.file("unknown.toml", craneConfiguration("30.0", "hang_mm = 1.0\n"));
+  ToolRun run = runTool("fuse --config " + unknown + io);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("unknown.toml: navigation.hang_mm: unknown key"), std::string::npos)
+      << run.output;
+  const std::string range = dir.file("range.toml", craneConfiguration("-5"));
+  run = runTool("fuse --config " + range + io);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("range.toml: navigation.align_s"), std::string::npos) << run.output;
+  run = runTool("fuse --config " + dir.path("none.toml") + io);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("none.toml"), std::string::npos) << run.output;
+  // Without a file, the survey and the stand must be given.
+  run = runTool("fuse --imu " + sim + "/imu.csv --rfid " + sim + "/rfid.csv --out " +
+                dir.path("fused.csv") + " --align 30");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("needed without --config"), std::string::npos) << run.output;
+}
+
 TEST(FuseCli, BadInputExitsWithTwoAndNamesFileAndLine) {
   testing::ScratchDirectory dir;
   ASSERT_TRUE(simulateShortRun(dir));
@@ -76,13 +133,16 @@ TEST(FuseCli, BadInputExitsWithTwoAndNamesFileAndLine) {
   EXPECT_NE(run.output.find("--init-chainage"), std::string::npos) << run.output;
 }
 
-TEST(StopTrialCli, WritesTheSummaryWithEveryKey) {
-  testing::ScratchDirectory dir;
-  const auto scenario = dir.file("trial.toml", R"([[track.segments]]
+/// A 400 m straight rail, the crane standing 60 s to align.
+const std::string kTrialScenario = R"([[track.segments]]
 length_m = 400.0
 [motion]
 start_dwell_s = 60.0
-)");
+)";
+
+TEST(StopTrialCli, WritesTheSummaryWithEveryKey) {
+  testing::ScratchDirectory dir;
+  const auto scenario = dir.file("trial.toml", kTrialScenario);
   const ToolRun run = runTool("stop-trial --scenario " + scenario +
                               " --runs 2 --seed 4 --summary " + dir.path("summary.json"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
@@ -93,6 +153,30 @@ start_dwell_s = 60.0
         "\"missed_tags_total\""}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   }
+}
+
+TEST(StopTrialCli, ConfiguresTheFilterFromTheCranesCommissioningNotFromTheScenario) {
+  testing::ScratchDirectory dir;
+  // The simulated cab hangs 2.0 m below the rail; commissioning measured 1.5 m (the template).
+  const auto scenario = dir.file("trial.toml", kTrialScenario + "[crane]\nhang_m = 2.0\n");
+  const auto trial = [&](const std::string& config, const std::string& summary) {
+    return runTool("stop-trial --scenario " + scenario + config + " --runs 1 --seed 4 --summary " +
+                   dir.path(summary));
+  };
+  ASSERT_EQ(trial("", "defaults.json").exit_code, 0);
+  const auto template_file = dir.file("template.toml", craneConfiguration("300.0"));
+  ASSERT_EQ(trial(" --config " + template_file, "template.json").exit_code, 0);
+  // The template's values are the defaults: the same trial, byte for byte.
+  EXPECT_EQ(readFile(dir.path("template.json")), readFile(dir.path("defaults.json")));
+  // The hang the filter assumes is the configuration's, not the scenario's.
+  const auto measured = dir.file("measured.toml", craneConfiguration("300.0", "hang_m = 2.0\n"));
+  ASSERT_EQ(trial(" --config " + measured, "measured.json").exit_code, 0);
+  EXPECT_NE(readFile(dir.path("measured.json")), readFile(dir.path("defaults.json")));
+  // A bad key stops it, naming file and key.
+  const auto bad = dir.file("bad.toml", craneConfiguration("300.0") + "[advisor]\nrate_hz = 0\n");
+  const ToolRun run = trial(" --config " + bad, "bad.json");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("bad.toml: advisor.rate_hz"), std::string::npos) << run.output;
 }
 
 TEST(StopTrialCli, BadInputExitsWithTwoAndSaysWhat) {

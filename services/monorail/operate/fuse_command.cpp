@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "../../common/service.hpp"
 #include "checked_imu_stream.hpp"
 #include "commands.hpp"
 #include "monorail/adapters/csv.hpp"
@@ -150,24 +151,47 @@ Result<navigation::Success> fuse(navigation::TrackNavigator& navigator, CheckedI
   return navigation::Success{};
 }
 
-Result<FuseCounts> run(const FuseOptions& options) {
-  auto map = adapters::loadTrackMap(options.track_path, options.tags_path);
-  if (!map) return map.error();
-  navigation::TrackNavigatorConfig config;
-  config.init_chainage_m = options.init_chainage_m;
-  config.align_s = options.align_s;
-  config.subsamples = options.subsamples;
-  config.compensation = options.compensation == "paper"
-                            ? navigation::TrackNavigatorConfig::Compensation::kPaper
-                            : navigation::TrackNavigatorConfig::Compensation::kInterpolated;
-  const double start = map.value().startChainage_m();
-  const double end = map.value().endChainage_m();
-  if (!(options.init_chainage_m >= start && options.init_chainage_m <= end)) {
-    return Error{"--init-chainage: " + std::to_string(options.init_chainage_m) +
-                 " m is off the track, which runs from " + std::to_string(start) + " to " +
-                 std::to_string(end) + " m"};
+/// The crane's [navigation] from --config, as its services read it, or the template's
+/// defaults; then each option given in place of its key.
+Result<service::NavigationSettings> navigationOf(const FuseOptions& options) {
+  service::NavigationSettings settings;
+  if (options.config_path) {
+    auto config = service::Config::load(*options.config_path);
+    if (!config) return config.error();
+    auto read = service::readNavigationSettings(config.value());
+    if (!read) return Error{*options.config_path + ": " + read.error().message};
+    settings = read.value();
+  } else if (!options.track_path || !options.tags_path || !options.init_chainage_m) {
+    return Error{"--track, --tags and --init-chainage are needed without --config"};
+  }
+  navigation::TrackNavigatorConfig& config = settings.navigator;
+  if (options.track_path) settings.track_csv = *options.track_path;
+  if (options.tags_path) settings.tags_csv = *options.tags_path;
+  if (options.init_chainage_m) config.init_chainage_m = *options.init_chainage_m;
+  if (options.align_s) config.align_s = *options.align_s;
+  if (options.subsamples) config.subsamples = *options.subsamples;
+  if (options.compensation) {
+    config.compensation = *options.compensation == "paper"
+                              ? navigation::TrackNavigatorConfig::Compensation::kPaper
+                              : navigation::TrackNavigatorConfig::Compensation::kInterpolated;
   }
   if (auto valid = navigation::validate(config); !valid) return Error{"--" + valid.error().message};
+  return settings;
+}
+
+Result<FuseCounts> run(const FuseOptions& options) {
+  auto settings = navigationOf(options);
+  if (!settings) return settings.error();
+  const navigation::TrackNavigatorConfig& config = settings.value().navigator;
+  auto map = adapters::loadTrackMap(settings.value().track_csv, settings.value().tags_csv);
+  if (!map) return map.error();
+  const double start = map.value().startChainage_m();
+  const double end = map.value().endChainage_m();
+  if (!(config.init_chainage_m >= start && config.init_chainage_m <= end)) {
+    return Error{"the stand (--init-chainage or navigation.init_chainage_m): " +
+                 std::to_string(config.init_chainage_m) + " m is off the track, which runs from " +
+                 std::to_string(start) + " to " + std::to_string(end) + " m"};
+  }
   auto imu_reader = adapters::ImuCsvReader::open(options.imu_path);
   if (!imu_reader) return imu_reader.error();
   CheckedImuStream imu(std::move(imu_reader).value());
@@ -176,7 +200,7 @@ Result<FuseCounts> run(const FuseOptions& options) {
   auto outputs = FuseOutputs::create(options);
   if (!outputs) return outputs.error();
   navigation::TrackNavigator navigator(map.value(), config);
-  auto fused = fuse(navigator, imu, rfid.value(), outputs.value(), options.align_s);
+  auto fused = fuse(navigator, imu, rfid.value(), outputs.value(), config.align_s);
   auto closed = outputs.value().close();
   if (fused && !closed) fused = closed.error();
   if (!fused) {

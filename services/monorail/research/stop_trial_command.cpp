@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "../../common/node_settings.hpp"
 #include "commands.hpp"
 #include "monorail/adapters/csv.hpp"
 #include "monorail/adapters/simulation/scenario_file.hpp"
@@ -49,16 +50,37 @@ std::string summaryJson(const StopTrialOptions& options, const experiments::Stop
   return json + "}\n";
 }
 
+/// The filter's and the advisor's settings from the crane's configuration, as its services
+/// read them; the template's defaults without one.
+navigation::Result<navigation::Success> takeCommissioning(const StopTrialOptions& options,
+                                                          experiments::StopTrialConfig& config) {
+  if (options.config_path) {
+    auto file = service::Config::load(*options.config_path);
+    if (!file) return file.error();
+    auto navigation = service::readNavigationSettings(file.value());
+    if (!navigation)
+      return navigation::Error{*options.config_path + ": " + navigation.error().message};
+    auto advisor = service::readAdvisorSettings(file.value(), "trial");
+    if (!advisor) return navigation::Error{*options.config_path + ": " + advisor.error().message};
+    config.navigator = navigation.value().navigator;
+    config.advisor = advisor.value().node.advisor;
+  }
+  if (options.compensation) {
+    config.navigator.compensation =
+        *options.compensation == "paper"
+            ? navigation::TrackNavigatorConfig::Compensation::kPaper
+            : navigation::TrackNavigatorConfig::Compensation::kInterpolated;
+  }
+  return navigation::Success{};
+}
+
 navigation::Result<experiments::StopTrialSummary> run(const StopTrialOptions& options) {
   auto scenario = adapters::loadScenario(options.scenario_path);
   if (!scenario) return scenario.error();
   experiments::StopTrialConfig config;
   config.scenario = scenario.value();
   config.tolerance_m = options.tolerance_m;
-  config.navigator.compensation =
-      options.compensation == "interpolated"
-          ? navigation::TrackNavigatorConfig::Compensation::kInterpolated
-          : navigation::TrackNavigatorConfig::Compensation::kPaper;
+  if (auto taken = takeCommissioning(options, config); !taken) return taken.error();
   if (auto valid = experiments::validate(config); !valid) {
     return navigation::Error{options.scenario_path + ": " + valid.error().message};
   }

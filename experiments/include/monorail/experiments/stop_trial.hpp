@@ -21,9 +21,10 @@ struct StopTrialConfig {
   double tolerance_m = 0.1;
   double settle_s = 5.0;       ///< a run ends this long after the crane came to rest
   double max_drive_s = 900.0;  ///< or after this long on the move
-  navigation::TrackNavigatorConfig
-      navigator;  ///< its start chainage, alignment and hang come from the scenario
-  navigation::StopAdvisorConfig advisor;
+  /// What the crane's commissioning knows (its hang, IMU, reader), never the scenario's crane;
+  /// only where the crane stands at the start and how long it aligns come from the scenario.
+  navigation::TrackNavigatorConfig navigator;
+  navigation::StopAdvisorConfig advisor;  ///< with crane control's answer as commissioned
   navigation::DriverModelConfig driver;
 };
 
