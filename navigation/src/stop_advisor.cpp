@@ -107,6 +107,10 @@ StopAdvisory StopAdvisor::withoutPose(std::int64_t t_ns) {
 }
 
 void StopAdvisor::setTarget(const StopTarget& target) {
+  const bool same = target_ && target_->id == target.id &&
+                    target_->chainage_m == target.chainage_m &&
+                    target_->tolerance_m == target.tolerance_m;
+  if (same) return;
   target_ = target;
   forgetStop();
 }

@@ -120,6 +120,20 @@ std::vector<std::string> reportedStops(const testing::ScratchDirectory& dir,
   return rows;
 }
 
+/// Dispatch's "stop-1" at 50 m; the crane standing 2 cm past it for 5 s, told STOP, held from
+/// 4 s on; the same target written again at step `rewrite_at` (every 100 ms) where given.
+void standHeldAtFifty(CraneCapture& capture, int rewrite_at = -1) {
+  capture.target(0, "stop-1", 50.0);
+  for (int k = 0; k <= 50; ++k) {
+    const std::int64_t t_ns = 100 * k * kMs;
+    if (k == rewrite_at) capture.target(t_ns, "stop-1", 50.0);
+    capture.truth(t_ns, 50.02, 0.0);
+    capture.pose(t_ns + 10 * kMs, 50.02);
+    capture.advice(t_ns + 10 * kMs, "stop-1", k < 40 ? monorail_STOP_STOP : monorail_STOP_HELD,
+                   -0.02);
+  }
+}
+
 TEST(ReportCli, AStopIsWhereTheCraneStoodNotTheAdviceWithoutPosesAfterTheRun) {
   // GIVEN a run that stops 3.8 cm short of its target at 100 m, the advisor saying STOP
   // (unconfirmed), then the simulator ending: the advisor's STOP_NO_POSE at the time of the
@@ -148,14 +162,7 @@ TEST(ReportCli, ATargetSetAgainUnderTheSameIdIsAStopOfItsOwn) {
   testing::ScratchDirectory dir;
   {
     CraneCapture capture(dir.path("run.mcap"));
-    capture.target(0, "stop-1", 50.0);
-    for (int k = 0; k <= 50; ++k) {
-      const std::int64_t t_ns = 100 * k * kMs;
-      capture.truth(t_ns, 50.02, 0.0);
-      capture.pose(t_ns + 10 * kMs, 50.02);
-      capture.advice(t_ns + 10 * kMs, "stop-1", k < 40 ? monorail_STOP_STOP : monorail_STOP_HELD,
-                     -0.02);
-    }
+    standHeldAtFifty(capture);
     capture.target(5'050 * kMs, "stop-1", 60.02);
     approach(capture, "stop-1", 5'100, 50.02);
     capture.advice(15'110 * kMs, "stop-1", monorail_STOP_NO_POSE, 0.0);
@@ -168,6 +175,20 @@ TEST(ReportCli, ATargetSetAgainUnderTheSameIdIsAStopOfItsOwn) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0], "| stop-1 | 50.000 | 0.01 | 4.01 | held | -0.020 | +0.020 |");
   EXPECT_EQ(rows[1], "| stop-1 | 60.020 | 13.11 | never | stop, then no pose | 0.139 | -0.038 |");
+}
+
+TEST(ReportCli, TheSameTargetWrittenAgainGoesOnWithItsStop) {
+  // GIVEN a stop at 50 m held from 4 s, its target written again at 2 s, unchanged
+  testing::ScratchDirectory dir;
+  {
+    CraneCapture capture(dir.path("run.mcap"));
+    standHeldAtFifty(capture, 20);
+    capture.finish();
+  }
+  // THEN it is one stop, stopped from 0.01 s and held at 4.01 s, as the advisor went on with it.
+  const auto rows = reportedStops(dir, "stop-1");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0], "| stop-1 | 50.000 | 0.01 | 4.01 | held | -0.020 | +0.020 |");
 }
 
 }  // namespace

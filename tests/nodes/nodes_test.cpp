@@ -270,6 +270,26 @@ TEST(AdvisorNodeTest, HoldsAStandingCraneAtItsTargetAndForgetsTheTargetWhenDispo
   EXPECT_FALSE(chain.advisories_.back().in_tolerance);
 }
 
+TEST(AdvisorNodeTest, TheSameTargetWrittenAgainLeavesAHeldCraneHeld) {
+  Chain chain;
+  chain.run_s(6.0);
+  chain.advisor_.onTarget(target(kCrane, "bay-3", kStand_m, 0.1), true, true);
+  chain.run_s(2.0);
+  ASSERT_EQ(chain.advisories_.back().phase, monorail_STOP_HELD);
+  // WHEN dispatch writes the same target again, THEN the crane stays held, never creeping.
+  const std::size_t before = chain.advisories_.size();
+  chain.advisor_.onTarget(target(kCrane, "bay-3", kStand_m, 0.1), true, true);
+  chain.run_s(1.0);
+  for (std::size_t i = before; i < chain.advisories_.size(); ++i) {
+    EXPECT_EQ(chain.advisories_[i].phase, monorail_STOP_HELD) << i;
+    EXPECT_DOUBLE_EQ(chain.advisories_[i].advised_speed_mps, 0.0) << i;
+  }
+  // A changed target is a new stop: 5 cm on, the crane is told to move.
+  chain.advisor_.onTarget(target(kCrane, "bay-3", kStand_m + 0.05, 0.01), true, true);
+  chain.run_s(0.5);
+  EXPECT_NE(chain.advisories_.back().phase, monorail_STOP_HELD);
+}
+
 TEST(AdvisorNodeTest, TakesNeitherTargetsNorPosesOfAnotherCrane) {
   Chain chain;
   chain.run_s(6.0);

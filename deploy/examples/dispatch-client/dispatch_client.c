@@ -516,7 +516,7 @@ static int dispatch(dds_entity_t participant, const struct Options* options, con
   memcpy(target.target_id, options->target_id, strlen(options->target_id) + 1);
   target.chainage_m = options->chainage_m;
   target.tolerance_m = options->tolerance_m;
-  // Written once: each sample the advisor receives starts the stop afresh.
+  // Written once; the same target again would change nothing, a changed one starts anew.
   if (failed(dds_write(writer, &target), "writing the StopTarget")) return kExitDds;
   printf("target '%s' set for crane %s at %.3f m, tolerance %.3f m\n", target.target_id, crane,
          target.chainage_m, target.tolerance_m);

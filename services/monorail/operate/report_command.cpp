@@ -89,11 +89,17 @@ bool take(std::vector<T>& into, const mcap::Message& m) {
   return true;
 }
 
-/// A target starts a stop of its own, even where its id is that of an earlier one.
+/// A target starts a stop of its own, even where its id is that of an earlier one; the same
+/// target written again goes on with the stop, as the advisor takes it (StopAdvisor::setTarget).
 bool takeTarget(CraneSeries& s, const mcap::Message& m) {
   auto target = dds::decode<monorail_StopTarget>(m.data);
   if (!target) return false;
-  s.stops.push_back({*target.value(), {}});
+  const monorail_StopTarget& taken = *target.value();
+  const bool again = !s.stops.empty() &&
+                     std::string(s.stops.back().target.target_id) == taken.target_id &&
+                     s.stops.back().target.chainage_m == taken.chainage_m &&
+                     s.stops.back().target.tolerance_m == taken.tolerance_m;
+  if (!again) s.stops.push_back({taken, {}});
   return true;
 }
 

@@ -76,6 +76,9 @@ class StopAdvisor {
   /// `map` must outlive the advisor; `config` must be valid.
   StopAdvisor(const TrackMap& map, const StopAdvisorConfig& config);
 
+  /// A new or changed target starts the stop anew. The same target again (a dispatch that
+  /// writes it once more, a late reader's transient-local copy) goes on with the stop as it was:
+  /// a crane held at its target is not sent creeping again.
   void setTarget(const StopTarget& target);
   void cancelTarget();
   StopAdvisory advise(const FusedState& state);
