@@ -130,6 +130,13 @@ navigation::Result<ServiceSettings> readServiceSettings(const Config& config) {
   return settings;
 }
 
+navigation::Result<navigation::TrackNavigatorConfig::Compensation> compensationNamed(
+    const std::string& name) {
+  if (name == "interpolated") return navigation::TrackNavigatorConfig::Compensation::kInterpolated;
+  if (name == "paper") return navigation::TrackNavigatorConfig::Compensation::kPaper;
+  return navigation::Error{"expected interpolated or paper, got '" + name + "'"};
+}
+
 navigation::Result<NavigationSettings> readNavigationSettings(const Config& config) {
   Section s = config.section("navigation");
   NavigationSettings settings;
@@ -146,12 +153,9 @@ navigation::Result<NavigationSettings> readNavigationSettings(const Config& conf
   n.pass.antenna_offset_m = s.number("antenna_offset_m", n.pass.antenna_offset_m, -10, 10);
   n.pass.read_zone_m = s.number("read_zone_m", n.pass.read_zone_m, 0.05, 20);
   if (auto done = s.finish(); !done) return done.error();
-  if (compensation != "interpolated" && compensation != "paper") {
-    return navigation::Error{"navigation.compensation: expected interpolated or paper"};
-  }
-  n.compensation = compensation == "paper"
-                       ? navigation::TrackNavigatorConfig::Compensation::kPaper
-                       : navigation::TrackNavigatorConfig::Compensation::kInterpolated;
+  auto named = compensationNamed(compensation);
+  if (!named) return navigation::Error{"navigation.compensation: " + named.error().message};
+  n.compensation = named.value();
   if (settings.track_csv.empty() || settings.tags_csv.empty()) {
     return navigation::Error{"navigation.track_csv and navigation.tags_csv are required"};
   }

@@ -77,6 +77,9 @@ struct NavigationSettings {
   navigation::TrackNavigatorConfig navigator;
 };
 navigation::Result<NavigationSettings> readNavigationSettings(const Config& config);
+/// The coning and sculling compensation by its name in a configuration or on a command line.
+navigation::Result<navigation::TrackNavigatorConfig::Compensation> compensationNamed(
+    const std::string& name);
 
 /// Counters and state reported on ServiceStatus.
 class Status : public nodes::Report {

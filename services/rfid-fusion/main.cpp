@@ -4,8 +4,6 @@
 // SINS aligns anew (a new run), the fusion starts again where its last solution was.
 // NavStates are handled in Cyclone's receive thread as they arrive (dds::DataListener): the
 // chain's latency is one thread wake-up shorter.
-#include <CLI/CLI.hpp>
-#include <cstdio>
 #include <mutex>
 #include <optional>
 

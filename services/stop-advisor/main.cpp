@@ -4,9 +4,7 @@
 // the SINS died or stalled) it advises standing still, every 100 ms, until they return.
 // Poses are handled in Cyclone's receive thread as they arrive (dds::DataListener): the
 // chain's latency is one thread wake-up shorter.
-#include <CLI/CLI.hpp>
 #include <chrono>
-#include <cstdio>
 #include <mutex>
 #include <optional>
 

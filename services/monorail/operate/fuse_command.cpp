@@ -171,9 +171,9 @@ Result<service::NavigationSettings> navigationOf(const FuseOptions& options) {
   if (options.align_s) config.align_s = *options.align_s;
   if (options.subsamples) config.subsamples = *options.subsamples;
   if (options.compensation) {
-    config.compensation = *options.compensation == "paper"
-                              ? navigation::TrackNavigatorConfig::Compensation::kPaper
-                              : navigation::TrackNavigatorConfig::Compensation::kInterpolated;
+    auto named = service::compensationNamed(*options.compensation);
+    if (!named) return Error{"--compensation: " + named.error().message};
+    config.compensation = named.value();
   }
   if (auto valid = navigation::validate(config); !valid) return Error{"--" + valid.error().message};
   return settings;

@@ -66,10 +66,9 @@ navigation::Result<navigation::Success> takeCommissioning(const StopTrialOptions
     config.advisor = advisor.value().node.advisor;
   }
   if (options.compensation) {
-    config.navigator.compensation =
-        *options.compensation == "paper"
-            ? navigation::TrackNavigatorConfig::Compensation::kPaper
-            : navigation::TrackNavigatorConfig::Compensation::kInterpolated;
+    auto named = service::compensationNamed(*options.compensation);
+    if (!named) return navigation::Error{"--compensation: " + named.error().message};
+    config.navigator.compensation = named.value();
   }
   return navigation::Success{};
 }
