@@ -6,6 +6,7 @@ add_library(monorail_adapters
   src/imu_csv.cpp
   src/line_reader.cpp
   src/nav_csv.cpp
+  src/drive_csv.cpp
   src/rfid_csv.cpp
   src/track_files.cpp
 )

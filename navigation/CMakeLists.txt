@@ -11,6 +11,7 @@ add_library(monorail_navigation
   src/inertial_navigator.cpp
   src/integrity.cpp
   src/interpolated_compensation.cpp
+  src/odometer.cpp
   src/rfid_pass.cpp
   src/rotation.cpp
   src/stop_advisor.cpp

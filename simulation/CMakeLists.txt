@@ -5,6 +5,7 @@ add_library(monorail_simulation
   src/cab_trajectory.cpp
   src/classical_motion.cpp
   src/crane_dynamics.cpp
+  src/drive_unit.cpp
   src/imu_error_model.cpp
   src/rfid_model.cpp
   src/simulated_crane.cpp

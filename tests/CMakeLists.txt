@@ -13,6 +13,7 @@ add_executable(navigation_tests
   navigation/imu_specification_test.cpp
   navigation/inertial_navigator_test.cpp
   navigation/integrity_test.cpp
+  navigation/odometer_test.cpp
   navigation/interpolated_compensation_test.cpp
   navigation/rfid_pass_test.cpp
   navigation/rotation_test.cpp
@@ -33,6 +34,7 @@ gtest_discover_tests(navigation_tests DISCOVERY_MODE PRE_TEST)
 add_executable(simulation_tests
   simulation/cab_trajectory_test.cpp
   simulation/crane_dynamics_test.cpp
+  simulation/drive_unit_test.cpp
   simulation/rfid_model_test.cpp
   simulation/track_irregularity_test.cpp
 )
@@ -41,6 +43,7 @@ gtest_discover_tests(simulation_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(adapter_tests
   adapters/csv_test.cpp
+  adapters/drive_csv_test.cpp
   adapters/imu_csv_test.cpp
   adapters/nav_csv_test.cpp
   adapters/rfid_csv_test.cpp

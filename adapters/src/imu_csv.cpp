@@ -15,26 +15,9 @@ constexpr double kMaxTime_s = 9.2e9;
 }  // namespace
 
 navigation::Result<ImuCsvReader> ImuCsvReader::open(const std::string& path) {
-  navigation::Result<LineReader> lines = LineReader::open(path);
-  if (!lines) {
-    return lines.error();
-  }
-  ImuCsvReader reader(std::move(lines).value());
-  std::string_view line;
-  while (reader.lines_.next(line)) {
-    if (isBlankOrComment(line)) {
-      continue;
-    }
-    if (line != kImuCsvHeader) {
-      return navigation::Error{reader.where() + ": expected the header '" + kImuCsvHeader +
-                               "', got " + quoteField(line)};
-    }
-    return reader;
-  }
-  if (!reader.lines_.readError().empty()) {
-    return navigation::Error{reader.lines_.readError()};
-  }
-  return navigation::Error{path + ": empty file; expected the header '" + kImuCsvHeader + "'"};
+  navigation::Result<LineReader> lines = openPastHeader(path, kImuCsvHeader);
+  if (!lines) return lines.error();
+  return ImuCsvReader(std::move(lines).value());
 }
 
 std::string ImuCsvReader::where() const {

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "monorail/adapters/csv.hpp"
+
 namespace monorail::adapters {
 
 namespace {
@@ -60,6 +62,24 @@ bool LineReader::next(std::string_view& line) {
   }
   ++line_number_;
   return true;
+}
+
+navigation::Result<LineReader> openPastHeader(const std::string& path, std::string_view header) {
+  navigation::Result<LineReader> lines = LineReader::open(path);
+  if (!lines) return lines.error();
+  std::string_view line;
+  while (lines.value().next(line)) {
+    if (isBlankOrComment(line)) continue;
+    if (line != header) {
+      return navigation::Error{path + ":" + std::to_string(lines.value().lineNumber()) +
+                               ": expected the header '" + std::string(header) + "', got " +
+                               quoteField(line)};
+    }
+    return lines;
+  }
+  if (!lines.value().readError().empty()) return navigation::Error{lines.value().readError()};
+  return navigation::Error{path + ": empty file; expected the header '" + std::string(header) +
+                           "'"};
 }
 
 }  // namespace monorail::adapters

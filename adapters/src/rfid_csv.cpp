@@ -35,20 +35,9 @@ navigation::Result<int> identifier(std::string_view field, int column, const cha
 }  // namespace
 
 navigation::Result<RfidCsvReader> RfidCsvReader::open(const std::string& path) {
-  navigation::Result<LineReader> lines = LineReader::open(path);
+  navigation::Result<LineReader> lines = openPastHeader(path, kRfidCsvHeader);
   if (!lines) return lines.error();
-  RfidCsvReader reader(std::move(lines).value());
-  std::string_view line;
-  while (reader.lines_.next(line)) {
-    if (isBlankOrComment(line)) continue;
-    if (line != kRfidCsvHeader) {
-      return navigation::Error{reader.where() + ": expected the header '" + kRfidCsvHeader +
-                               "', got " + quoteField(line)};
-    }
-    return reader;
-  }
-  if (!reader.lines_.readError().empty()) return navigation::Error{reader.lines_.readError()};
-  return navigation::Error{path + ": empty file; expected the header '" + kRfidCsvHeader + "'"};
+  return RfidCsvReader(std::move(lines).value());
 }
 
 std::string RfidCsvReader::where() const {

@@ -35,6 +35,23 @@ navigation::StopTarget drawTarget(const StopTrialConfig& config,
   return {"target", tag.surveyed_chainage_m + past, config.tolerance_m};
 }
 
+/// A fault that strikes slower than this is not counted: a standing crane's stuck encoder
+/// shows only once it moves.
+constexpr double kMovingAtFault_mps = 0.1;
+
+/// When the fusion first excluded the odometer after the scenario's drive fault struck the
+/// moving crane.
+void noteFault(const simulation::DriveUnitConfig& drive, double t_s,
+               const simulation::SimulatedCrane& crane, const navigation::FusedState& state,
+               StopRunResult& result) {
+  if (drive.fault == simulation::DriveFault::kNone || t_s < drive.fault_at_s) return;
+  if (crane.truth(drive.fault_at_s).first < kMovingAtFault_mps) return;
+  if (!result.fault_detection_s) result.fault_detection_s = -1.0;
+  if (*result.fault_detection_s < 0.0 && navigation::excluded(state.odometer)) {
+    result.fault_detection_s = navigation::secondsFromNanoseconds(state.t_ns) - drive.fault_at_s;
+  }
+}
+
 }  // namespace
 
 navigation::Result<navigation::Success> validate(const StopTrialConfig& c) {
@@ -115,6 +132,7 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
       read_tags.insert(read.epc);
       navigator.addRead(read);
     }
+    for (const navigation::DriveReading& reading : step.drive) navigator.addDrive(reading);
     const auto fused = navigator.addImu(step.imu);
     if (!fused) break;  // an alignment that failed: the run ends where it stands
     for (const navigation::RfidEvent& event : navigator.takeRfidEvents()) {
@@ -142,6 +160,7 @@ StopRunResult runStop(const StopTrialConfig& config, std::uint64_t seed, int run
       ++result.protected_updates;
       result.protection_holds += std::abs(error) <= state.protection_level_m ? 1 : 0;
     }
+    noteFault(scenario.drive, t_s, crane, state, result);
     if (advisory.in_tolerance) {
       result.claimed_in_tolerance = true;
       if (std::abs(truth_m - target.chainage_m) > target.tolerance_m) result.false_claim = true;
@@ -227,6 +246,14 @@ StopTrialSummary runStopTrial(const StopTrialConfig& config, std::uint64_t seed,
     summary.missed_tags_total += r.missed_tags_total;
     summary.fixes_accepted += r.fixes_accepted;
     summary.fixes_rejected += r.fixes_rejected;
+    if (r.fault_detection_s) {
+      ++summary.faults_struck;
+      if (*r.fault_detection_s >= 0.0) {
+        ++summary.faults_detected;
+        summary.fault_detection_max_s =
+            std::max(summary.fault_detection_max_s, *r.fault_detection_s);
+      }
+    }
   }
   summary.stop_error_p95_m = absoluteQuantile(summary.stop_errors_m, 0.95);
   summary.along_track_error_p95_m = absoluteQuantile(along, 0.95);

@@ -113,7 +113,8 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
     filter.update<3>(errorBetween(state, stand).segment<3>(kPosition), known_position,
                      known_position_noise, kNoGate);
     // Closed loop: feed the estimate back; the filter restarts from zero.
-    filter.feedback(state, biases);
+    OdometerErrors no_odometer;
+    filter.feedback(state, biases, no_odometer);
     strapdown.setState(state);
     strapdown.setCalibration(biases);
   }
@@ -124,7 +125,7 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
   result.state.v_n.setZero();
   result.state.position = config.position;
   result.estimated_biases = biases;
-  result.covariance = filter.covariance();
+  result.covariance = filter.navigationCovariance();
   result.samples_used = window.size() - window.size() % static_cast<std::size_t>(config.subsamples);
   return result;
 }

@@ -8,13 +8,19 @@ namespace monorail::navigation {
 
 using namespace error_state;
 
-TrackFilter::TrackFilter(const ErrorMatrix& initial_covariance, const TrackFilterNoise& noise)
-    : covariance_(initial_covariance), noise_(noise) {}
+TrackFilter::TrackFilter(const ErrorMatrix& initial_covariance, const TrackFilterNoise& noise,
+                         const Eigen::Matrix2d& odometer)
+    : covariance_(FilterMatrix::Zero()), noise_(noise) {
+  covariance_.topLeftCorner<kSize, kSize>() = initial_covariance;
+  covariance_.bottomRightCorner<2, 2>() = odometer;
+}
 
 void TrackFilter::predict(const EarthNavState& state, const Eigen::Vector3d& f_n, double dt_s) {
+  // The odometer's errors are constant between the walks the fusion adds as the crane goes.
   const ErrorMatrix f_dt = errorDynamics(state, f_n) * dt_s;
-  const ErrorMatrix transition = ErrorMatrix::Identity() + f_dt + 0.5 * f_dt * f_dt;
-  ErrorMatrix process = ErrorMatrix::Zero();
+  FilterMatrix transition = FilterMatrix::Identity();
+  transition.topLeftCorner<kSize, kSize>() += f_dt + 0.5 * f_dt * f_dt;
+  FilterMatrix process = FilterMatrix::Zero();
   process.block<3, 3>(kAttitude, kAttitude).diagonal().setConstant(noise_.angle_random_walk * dt_s);
   process.block<3, 3>(kVelocity, kVelocity)
       .diagonal()
@@ -33,13 +39,18 @@ void TrackFilter::addAttitudeNoise(double variance_rad2) {
   covariance_.block<3, 3>(kAttitude, kAttitude).diagonal().array() += variance_rad2;
 }
 
+void TrackFilter::addOdometerScaleNoise(double variance) {
+  covariance_(filter_state::kOdometerScale, filter_state::kOdometerScale) += variance;
+}
+
 void TrackFilter::inflateAlongTrack(const Eigen::Vector3d& tangent_n, double variance_m2) {
   covariance_.block<3, 3>(kPosition, kPosition) += variance_m2 * tangent_n * tangent_n.transpose();
 }
 
-void TrackFilter::feedback(EarthNavState& state, ImuCalibration& calibration) {
+void TrackFilter::feedback(EarthNavState& state, ImuCalibration& calibration,
+                           OdometerErrors& odometer) {
   // The truth is the navigation less its error: turn back by phi, take off dv and dp.
-  ErrorVector navigation_error = error_;
+  ErrorVector navigation_error = error_.head<kSize>();
   navigation_error.tail<6>().setZero();
   const EarthNavState corrected = withError(state, -navigation_error);
   state.q_nb = corrected.q_nb;
@@ -48,6 +59,8 @@ void TrackFilter::feedback(EarthNavState& state, ImuCalibration& calibration) {
   // The increments carried the residual biases: add them to the calibration.
   calibration.gyro.bias += error_.segment<3>(kGyroBias);
   calibration.accel.bias += error_.segment<3>(kAccelBias);
+  odometer.scale -= error_(filter_state::kOdometerScale);
+  odometer.creep_per_mps2 -= error_(filter_state::kOdometerCreep);
   error_.setZero();
 }
 

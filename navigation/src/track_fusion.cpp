@@ -20,6 +20,8 @@ using namespace error_state;
 constexpr std::int64_t kCorrectionMemory_ns = 30'000'000'000;
 /// Chi-square, 1 degree of freedom, 0.1 %: a crane wrongly judged still is not held still.
 constexpr double kZeroVelocityGate = 10.83;
+/// Chi-square, 1 degree of freedom, 0.1 %: a window of wheel speed outside it slipped or slid.
+constexpr double kWheelSpeedGate = 10.83;
 /// Below this many times the slowest creep, a crane without mean acceleration is steady.
 constexpr double kSteadyCreeps = 5.0;
 
@@ -46,7 +48,8 @@ TrackFusion::TrackFusion(const TrackMap& map, const TrackNavigatorConfig& config
       config_(config),
       imu_(filterNoise(config)),
       protection_(config.integrity),
-      passes_(map, config.pass) {}
+      passes_(map, config.pass),
+      odometer_(config.odometer) {}
 
 NavigationCorrection TrackFusion::start(const AlignmentResult& alignment, double chainage_m,
                                         double sigma_m) {
@@ -68,17 +71,30 @@ NavigationCorrection TrackFusion::start(const AlignmentResult& alignment, double
   noise.velocity_random_walk = imu_.velocity_random_walk * imu_.velocity_random_walk;
   noise.gyro_bias_walk = imu_.gyroBiasWalk();
   noise.accel_bias_walk = imu_.accelBiasWalk();
-  filter_.emplace(p0, noise);
+  // The wheel is the wheel, whatever the strapdown did: a restart keeps what the tags and the
+  // IMU taught of it.
+  const OdometerConfig& wheel = config_.odometer;
+  const Eigen::Matrix2d odometer =
+      filter_ ? filter_->odometerCovariance()
+              : Eigen::Vector2d(wheel.scale_sigma * wheel.scale_sigma,
+                                wheel.creep_sigma_per_mps2 * wheel.creep_sigma_per_mps2)
+                    .asDiagonal()
+                    .toDenseMatrix();
+  filter_.emplace(p0, noise, odometer);
   last_chainage_m_ = chainage_m;
   calibration_ = alignment.estimated_biases;
   last_constraint_ns_ = state.t_ns;
   corrections_.clear();
+  held_chainage_m_.reset();
   velocity_changes_.clear();
   along_track_correction_m_ = 0.0;
   consecutive_rejections_ = 0;
   integrity_lost_ = false;
   last_rejected_.reset();
   pending_reads_.clear();
+  const auto before_start = [&](const DriveReading& r) { return r.t_ns <= state.t_ns; };
+  pending_drive_.erase(std::remove_if(pending_drive_.begin(), pending_drive_.end(), before_start),
+                       pending_drive_.end());
   passes_.restart(chainage_m);
   latest_ = fusedState(state, true);
   return {state, calibration_};
@@ -89,17 +105,25 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
   noteVelocityChange(update);
   EarthNavState state = update.state;
   filter_->predict(state, update.f_n, update.dt_s);
-  filter_->addAccelBiasNoise(config_.vibration_bias_walk * std::abs(latest_.speed_mps) *
-                             update.dt_s);
+  const double travelled_m = std::abs(latest_.speed_mps) * update.dt_s;
+  filter_->addAccelBiasNoise(config_.vibration_bias_walk * travelled_m);
+  filter_->addOdometerScaleNoise(config_.odometer.scale_variance_per_m * travelled_m);
 
   const TrackProjection projection = map_.project(state.position);
   const double chainage = projection.chainage_m;
   addRailTurnNoise(chainage);
   const Eigen::Vector3d tangent = map_.tangent(chainage);
+  takeDriveUntil(state, projection, tangent);
   const double speed = state.v_n.dot(tangent);
   const double acceleration = windowAcceleration_mps2(tangent);
-  const bool still = standingStill(speed, alongTrackSigma(kVelocity, tangent), acceleration) &&
-                     takeZeroVelocity(state, tangent);
+  // The brakes hold the drive unit, however the cab swings below it; without them, standing
+  // must be proven from the IMU.
+  const bool braked = odometer_.brakeHolds(
+      state.t_ns - static_cast<std::int64_t>(config_.odometer.delay_s * kNanosecondsPerSecond),
+      config_.still_window_s);
+  const bool still =
+      (braked || standingStill(speed, alongTrackSigma(kVelocity, tangent), acceleration)) &&
+      takeZeroVelocity(state, tangent);
   if (!still && steady(speed, acceleration)) {
     takeZeroAcceleration(state, update.f_n, update.dt_s, tangent);
   }
@@ -113,7 +137,12 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
 
   const Eigen::Vector3d before = map_.railFrame(chainage).col(0);
   const Geodetic position_before = state.position;
-  filter_->feedback(state, calibration_);
+  filter_->feedback(state, calibration_, odometer_errors_);
+  if (braked && still) {
+    holdWhereBraked(state);
+  } else {
+    held_chainage_m_.reset();
+  }
   // Remember how far the feedback moved the solution along the rail, for fixes of the past.
   const LocalFrame here(position_before);
   along_track_correction_m_ += here.enu(state.position).dot(before);
@@ -121,6 +150,20 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
   while (corrections_.front().t_ns < state.t_ns - kCorrectionMemory_ns) corrections_.pop_front();
   latest_ = fusedState(state, still);
   return {state, calibration_};
+}
+
+void TrackFusion::holdWhereBraked(EarthNavState& state) {
+  // The brakes hold the drive unit: the rail point does not move, and neither does the
+  // solution's chainage. The zero velocity alone let it creep 1.5 cm in 300 s on the default
+  // scenario, the accelerometer's residual bias integrated twice. The covariance goes on as the
+  // filter has it, so the hold claims nothing the filter does not.
+  const double chainage = map_.project(state.position).chainage_m;
+  if (!held_chainage_m_) {
+    held_chainage_m_ = chainage;
+    return;
+  }
+  const LocalFrame here(state.position);
+  state.position = here.geodetic((*held_chainage_m_ - chainage) * map_.tangent(chainage));
 }
 
 void TrackFusion::addRailTurnNoise(double chainage_m) {
@@ -152,24 +195,120 @@ void TrackFusion::noteVelocityChange(const InertialUpdate& update) {
   const Geodetic& at = update.state.position;
   const Eigen::Vector3d g_n(0.0, 0.0, -normalGravity_mps2(at.lat_rad, at.h_m));
   velocity_changes_.push_back({update.state.t_ns, (update.f_n + g_n) * update.dt_s, update.dt_s});
-  const auto window_ns = static_cast<std::int64_t>(config_.still_window_s * kNanosecondsPerSecond);
-  while (velocity_changes_.front().t_ns <= update.state.t_ns - window_ns) {
+  // As long as the standing window, and as far back as a wheel speed's middle may lie.
+  const OdometerConfig& odometer = config_.odometer;
+  const double memory_s = std::max(config_.still_window_s,
+                                   odometer.delay_s + odometer.window_s + odometer.latency_s + 0.1);
+  const auto memory_ns = static_cast<std::int64_t>(memory_s * kNanosecondsPerSecond);
+  while (velocity_changes_.front().t_ns <= update.state.t_ns - memory_ns) {
     velocity_changes_.pop_front();
   }
 }
 
 double TrackFusion::windowAcceleration_mps2(const Eigen::Vector3d& tangent) const {
+  const auto window_ns = static_cast<std::int64_t>(config_.still_window_s * kNanosecondsPerSecond);
+  const std::int64_t since_ns = velocity_changes_.back().t_ns - window_ns;
   Eigen::Vector3d dv_n = Eigen::Vector3d::Zero();
   double dt_s = 0.0;
-  for (const VelocityChange& change : velocity_changes_) {
-    dv_n += change.dv_n;
-    dt_s += change.dt_s;
+  for (auto it = velocity_changes_.rbegin(); it != velocity_changes_.rend() && it->t_ns > since_ns;
+       ++it) {
+    dv_n += it->dv_n;
+    dt_s += it->dt_s;
   }
   return dv_n.dot(tangent) / dt_s;
 }
 
+std::optional<double> TrackFusion::speedAt(std::int64_t t_ns, const EarthNavState& state,
+                                           const Eigen::Vector3d& tangent) const {
+  // Back from now by what the IMU measured since: the same integration the strapdown did, so
+  // the error then is the error now. The update that spans t_ns is taken off in the share of
+  // it that lies after t_ns.
+  if (velocity_changes_.front().t_ns - velocity_changes_.front().dt_s * kNanosecondsPerSecond >
+      static_cast<double>(t_ns)) {
+    return std::nullopt;  // before what is remembered: after a restart, or a late window
+  }
+  Eigen::Vector3d v_n = state.v_n;
+  for (auto it = velocity_changes_.rbegin(); it != velocity_changes_.rend() && it->t_ns > t_ns;
+       ++it) {
+    const double after_s = secondsFromNanoseconds(it->t_ns - t_ns);
+    v_n -= it->dv_n * std::min(1.0, after_s / it->dt_s);
+  }
+  return v_n.dot(tangent);
+}
+
+void TrackFusion::takeDriveUntil(const EarthNavState& state, const TrackProjection& projection,
+                                 const Eigen::Vector3d& tangent) {
+  const std::int64_t until_ns =
+      state.t_ns - static_cast<std::int64_t>(config_.odometer.delay_s * kNanosecondsPerSecond);
+  auto end = pending_drive_.begin();
+  for (; end != pending_drive_.end() && end->t_ns <= until_ns; ++end) {
+    if (auto added = odometer_.add(*end); !added) {
+      drive_errors_.push_back(added.error().message);
+      continue;
+    }
+    if (const std::optional<WheelSpeed> wheel = odometer_.takeSpeed()) {
+      applyWheelSpeed(*wheel, state, projection, tangent);
+    }
+  }
+  pending_drive_.erase(pending_drive_.begin(), end);
+  odometer_.checkStream(until_ns);
+}
+
+double TrackFusion::railSpeedShare(const TrackProjection& projection) const {
+  // In a curve a point off the rail's centre line goes round on its own radius: the IMU
+  // hanging below the rail and swung out by the cab goes faster than the drive on the outside
+  // of a curve, slower on the inside (a 6 cm swing in a 100 m curve: 0.06 %, 3.5 cm over the
+  // curve, decision 0020). The vertical curvature is the change of the rail's pitch over 4 m
+  // of chainage. A share far from 1 would be an IMU metres off a curve tighter than any rail's:
+  // it is bounded, so that a solution off its rail cannot turn the comparison over.
+  constexpr double kHalfSpan_m = 2.0;
+  constexpr double kMostShare = 0.5;
+  const double s = projection.chainage_m;
+  const double vertical_curvature =
+      (std::atan(map_.grade(s + kHalfSpan_m)) - std::atan(map_.grade(s - kHalfSpan_m))) /
+      (2.0 * kHalfSpan_m);
+  const double share = 1.0 - map_.curvature_per_m(s) * projection.cross_track_m -
+                       vertical_curvature * projection.vertical_m;
+  return std::clamp(share, 1.0 - kMostShare, 1.0 + kMostShare);
+}
+
+void TrackFusion::applyWheelSpeed(const WheelSpeed& wheel, const EarthNavState& state,
+                                  const TrackProjection& projection,
+                                  const Eigen::Vector3d& tangent) {
+  // The wheel counts (1 + k) (1 + c G) times the rail's speed, G gravity's pull along the rail
+  // (a grade's creep lasts as long as the grade), plus slip: with the errors dk =
+  // k_estimated - k and dc likewise, the navigation's speed less the wheel's corrected one is
+  // t' dv + v dk + v G dc. The slip the creep state leaves, and the acceleration's creep, which
+  // passes with it, grow with the traction T and are allowed for as noise. A creep state for
+  // the acceleration took the accelerometer's bias for creep (decision 0020).
+  const double pull = kStandardGravity_mps2 * std::sin(std::atan(map_.grade(latest_.chainage_m)));
+  const double traction = windowAcceleration_mps2(tangent) + pull;
+  const double scale =
+      (1.0 + odometer_errors_.scale) * (1.0 + odometer_errors_.creep_per_mps2 * pull);
+  const double rail_speed = wheel.speed_mps / scale;
+  const std::optional<double> imu_speed = speedAt(wheel.middle_ns, state, tangent);
+  if (!imu_speed) return;
+  const double share = railSpeedShare(projection);
+  const double navigation_speed = *imu_speed / share;
+  const double innovation = navigation_speed - rail_speed;
+  const OdometerConfig& c = config_.odometer;
+  const double slip = (c.slip_fraction + c.slip_per_mps2 * std::abs(traction)) * rail_speed;
+  const double variance = wheel.variance_m2ps2 / (scale * scale) + slip * slip;
+  MeasurementJacobian<1> velocity = MeasurementJacobian<1>::Zero();
+  velocity.block<1, 3>(0, kVelocity) = tangent.transpose() / share;
+  const FilterJacobian<1> jacobian =
+      withOdometer<1>(velocity, Eigen::RowVector2d(rail_speed, rail_speed * pull));
+  const bool agreed =
+      excluded(odometer_.status())
+          ? filter_->judge<1>(scalar(innovation), jacobian, scalar(variance), kWheelSpeedGate)
+                .accepted
+          : filter_->update<1>(scalar(innovation), jacobian, scalar(variance), kWheelSpeedGate)
+                .accepted;
+  odometer_.judge(wheel, agreed, navigation_speed);
+}
+
 double TrackFusion::alongTrackSigma(int block, const Eigen::Vector3d& tangent) const {
-  const ErrorMatrix& p = filter_->covariance();
+  const FilterMatrix& p = filter_->covariance();
   return std::sqrt(tangent.dot(p.block<3, 3>(block, block) * tangent));
 }
 
@@ -295,6 +434,11 @@ FusedState TrackFusion::fusedState(const EarthNavState& state, bool standing_sti
   fused.sigma_chainage_m = alongTrackSigma(kPosition, tangent);
   fused.sigma_speed_mps = alongTrackSigma(kVelocity, tangent);
   fused.protection_level_m = protection_.of(fused.sigma_chainage_m);
+  fused.odometer = odometer_.status();
+  fused.brake_applied = odometer_.brakeApplied();
+  fused.odometer_errors = odometer_errors_;
+  const Eigen::Matrix2d odometer = filter_->odometerCovariance();
+  fused.sigma_odometer_errors = {std::sqrt(odometer(0, 0)), std::sqrt(odometer(1, 1))};
   fused.standing_still = standing_still;
   fused.position = state.position;
   fused.v_n = state.v_n;
@@ -311,6 +455,19 @@ void TrackFusion::addRead(const RfidRead& read) {
   const auto later = [](const RfidRead& a, const RfidRead& b) { return a.t_ns < b.t_ns; };
   pending_reads_.insert(std::upper_bound(pending_reads_.begin(), pending_reads_.end(), read, later),
                         read);
+}
+
+void TrackFusion::addDrive(const DriveReading& reading) {
+  // Kept before the start too: which readings a live service has received when the alignment
+  // ends depends on thread timing, and the start keeps those after its time, so that a replay
+  // of the same inputs fuses the same readings.
+  const auto later = [](const DriveReading& a, const DriveReading& b) { return a.t_ns < b.t_ns; };
+  pending_drive_.insert(
+      std::upper_bound(pending_drive_.begin(), pending_drive_.end(), reading, later), reading);
+}
+
+std::vector<std::string> TrackFusion::takeDriveErrors() {
+  return std::exchange(drive_errors_, {});
 }
 
 void TrackFusion::takeReadsUntil(std::int64_t t_ns) {

@@ -33,6 +33,9 @@ Result<Success> validate(const TrackNavigatorConfig& c) {
   if (auto imu = validate(c.imu); !imu) return imu;
   if (auto integrity = validate(c.integrity); !integrity) return integrity;
   if (auto pass = validate(c.pass); !pass) return Error{"pass." + pass.error().message};
+  if (auto odometer = validate(c.odometer); !odometer) {
+    return Error{"odometer." + odometer.error().message};
+  }
   return Success{};
 }
 

@@ -26,6 +26,8 @@ std::optional<std::optional<T>> Section::value(const std::string& key) {
     if (!node->is_number()) return std::optional<T>{};
   } else if constexpr (std::is_same_v<T, std::int64_t>) {
     if (!node->is_integer()) return std::optional<T>{};
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (!node->is_boolean()) return std::optional<T>{};
   } else {
     static_assert(std::is_same_v<T, std::string>);
     if (!node->is_string()) return std::optional<T>{};
@@ -65,6 +67,16 @@ std::string Section::text(const std::string& key, const std::string& fallback) {
   if (!value) return fallback;
   if (!*value) {
     if (!error_) error_ = name_ + "." + key + ": expected a string";
+    return fallback;
+  }
+  return **value;
+}
+
+bool Section::flag(const std::string& key, bool fallback) {
+  const auto value = this->value<bool>(key);
+  if (!value) return fallback;
+  if (!*value) {
+    if (!error_) error_ = name_ + "." + key + ": expected true or false";
     return fallback;
   }
   return **value;
@@ -112,6 +124,31 @@ navigation::Result<navigation::Success> readImuSpecification(
   }
   if (auto done = s.finish(); !done) return done;
   return navigation::validate(specification);
+}
+
+/// The [drive] section: crane control's drive, as its commissioning knows it.
+navigation::Result<navigation::Success> readOdometer(const Config& config,
+                                                     navigation::OdometerConfig& c) {
+  Section s = config.section("drive");
+  c.enabled = s.flag("odometer", c.enabled);
+  c.metres_per_count = s.number("metres_per_count", c.metres_per_count, 1e-6, 1);
+  c.scale_sigma = s.number("scale_sigma", c.scale_sigma, 1e-6, 0.2);
+  c.scale_variance_per_m = s.number("scale_variance_per_m", c.scale_variance_per_m, 0, 1e-4);
+  c.creep_sigma_per_mps2 = s.number("creep_sigma_per_mps2", c.creep_sigma_per_mps2, 0, 0.1);
+  c.window_s = s.number("window_s", c.window_s, 0.01, 5);
+  c.speed_sigma_mps = s.number("speed_sigma_mps", c.speed_sigma_mps, 1e-5, 1);
+  c.slip_fraction = s.number("slip_fraction", c.slip_fraction, 0, 0.5);
+  c.slip_per_mps2 = s.number("slip_per_mps2", c.slip_per_mps2, 0, 1);
+  c.latency_s = s.number("latency_s", c.latency_s, 0, 1);
+  c.delay_s = s.number("delay_s", c.delay_s, 0, 2);
+  c.lost_after_s = s.number("lost_after_s", c.lost_after_s, 0.05, 10);
+  c.fault_after_s = s.number("fault_after_s", c.fault_after_s, 0, 10);
+  c.rejoin_after_s = s.number("rejoin_after_s", c.rejoin_after_s, 0, 600);
+  if (auto done = s.finish(); !done) return done;
+  if (auto valid = navigation::validate(c); !valid) {
+    return navigation::Error{"drive." + valid.error().message};
+  }
+  return navigation::Success{};
 }
 
 }  // namespace
@@ -182,6 +219,7 @@ navigation::Result<NavigationSettings> readNavigationSettings(const Config& conf
   if (!named) return navigation::Error{"navigation.compensation: " + named.error().message};
   n.compensation = named.value();
   if (auto imu = readImuSpecification(config, n.imu); !imu) return imu.error();
+  if (auto drive = readOdometer(config, n.odometer); !drive) return drive.error();
   if (settings.track_csv.empty() || settings.tags_csv.empty()) {
     return navigation::Error{"navigation.track_csv and navigation.tags_csv are required"};
   }
@@ -203,7 +241,10 @@ void Status::setState(monorail_ServiceState state) {
 }
 
 void Status::beat() {
-  if (std::chrono::steady_clock::now() - last_beat_ >= std::chrono::seconds(1)) publish();
+  if (degraded != published_degraded_ ||
+      std::chrono::steady_clock::now() - last_beat_ >= std::chrono::seconds(1)) {
+    publish();
+  }
 }
 
 void Status::publish() {
@@ -213,7 +254,9 @@ void Status::publish() {
   if (!crane_id_.empty()) {
     static_cast<void>(dds::copyKey(sample.crane_id, sizeof sample.crane_id, crane_id_, "crane"));
   }
-  sample.state = state_;
+  published_degraded_ = degraded;
+  sample.state =
+      state_ == monorail_SERVICE_RUNNING && degraded ? monorail_SERVICE_DEGRADED : state_;
   sample.samples_in = samples_in;
   sample.samples_out = samples_out;
   sample.bytes_out = bytes_out;

@@ -35,6 +35,7 @@ class Section {
   std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t min,
                        std::int64_t max);
   std::string text(const std::string& key, const std::string& fallback);
+  bool flag(const std::string& key, bool fallback);
   /// The first problem: a wrong type, a value out of range or a key not known.
   navigation::Result<navigation::Success> finish() const;
 
@@ -96,7 +97,8 @@ class Status : public nodes::Report {
     ++samples_out;
   }
   void setState(monorail_ServiceState state);
-  /// Publishes the heartbeat once a second of wall time, and at once after a change of state.
+  /// Publishes the heartbeat once a second of wall time, and at once after a change of state
+  /// (degraded included).
   void beat();
 
  private:
@@ -105,6 +107,7 @@ class Status : public nodes::Report {
   std::string service_;
   std::string crane_id_;
   monorail_ServiceState state_ = monorail_SERVICE_STARTING;
+  bool published_degraded_ = false;
   std::chrono::steady_clock::time_point last_beat_{};
 };
 

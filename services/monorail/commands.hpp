@@ -64,6 +64,7 @@ int runCompare(const CompareOptions& options);
 struct FuseOptions {
   std::string imu_path;
   std::string rfid_path;
+  std::optional<std::string> drive_path;  ///< crane control's drive (CSV); none: IMU and tags
   /// A crane's configuration: the navigation as its services run it ([navigation]). Each of
   /// the options below, when given, takes the place of its key; without a file they are the
   /// template's defaults, and the track, tags and stand must be given.
@@ -90,6 +91,7 @@ struct StopTrialOptions {
   double tolerance_m = 0.1;
   double parked_s = 0.0;                    ///< after each stop, parked this long
   std::optional<std::string> compensation;  ///< interpolated or paper, instead of the file's
+  bool without_drive = false;               ///< the IMU and the tags alone, whatever the file says
   int threads = 2;
   std::string summary_path;
 };

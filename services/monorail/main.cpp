@@ -82,6 +82,8 @@ void addFuse(CLI::App& app, monorail::tool::FuseOptions& options) {
       app.add_subcommand("fuse", "Track-constrained fusion of an IMU file with RFID tag fixes");
   fuse->add_option("--imu", options.imu_path, "IMU increments (CSV)")->required();
   fuse->add_option("--rfid", options.rfid_path, "RFID reads (CSV)")->required();
+  fuse->add_option("--drive", options.drive_path,
+                   "crane control's drive: odometer and brakes (CSV, as monorail simulate writes)");
   fuse->add_option("--config", options.config_path,
                    "a crane's configuration (TOML): its [navigation], as the services run it");
   fuse->add_option("--track", options.track_path, "surveyed track (CSV), instead of the file's");
@@ -115,6 +117,8 @@ void addStopTrial(CLI::App& app, monorail::tool::StopTrialOptions& options) {
       ->add_option("--compensation", options.compensation,
                    "coning and sculling: interpolated (default) or paper")
       ->check(CLI::IsMember({"interpolated", "paper"}));
+  trial->add_flag("--without-drive", options.without_drive,
+                  "fuse the IMU and the tags alone: crane control's drive not taken");
   trial->add_option("--threads", options.threads, "runs in parallel (default 2)")
       ->check(CLI::Range(1, 64));
   trial->add_option("--summary", options.summary_path, "summary (JSON)")->required();

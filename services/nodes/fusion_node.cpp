@@ -23,6 +23,14 @@ void FusionNode::onRead(const monorail_RfidRead& read) {
   fusion_.addRead(converted.value());
 }
 
+void FusionNode::onDrive(const monorail_DriveState& drive) {
+  if (std::string(drive.crane_id) != settings_.crane_id) return;
+  ++report_.samples_in;
+  auto converted = dds::fromDds(drive);
+  if (!converted) return report_.rejected(converted.error().message);
+  fusion_.addDrive(converted.value());
+}
+
 void FusionNode::onState(const monorail_NavState& state) {
   if (std::string(state.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
@@ -47,6 +55,22 @@ void FusionNode::onState(const monorail_NavState& state) {
   send(fusion_.update(*output.value().update));
   publishPose(state);
   publishFixes();
+  noteOdometer();
+}
+
+void FusionNode::noteOdometer() {
+  for (const std::string& error : fusion_.takeDriveErrors()) report_.rejected(error);
+  const navigation::OdometerStatus now = fusion_.latest().odometer;
+  if (now == odometer_) return;
+  const bool was_excluded = navigation::excluded(odometer_);
+  odometer_ = now;
+  report_.degraded = navigation::excluded(now);
+  if (report_.degraded && !was_excluded) {
+    report_.error("odometer excluded (" + std::string(navigation::toString(now)) +
+                  "): IMU and tags alone");
+  } else if (was_excluded && !report_.degraded) {
+    spdlog::info("odometer agrees with the IMU again: fused");
+  }
 }
 
 void FusionNode::start(const monorail_NavState& state,

@@ -1,5 +1,5 @@
 #pragma once
-// The track-constrained fusion of one crane, without its DDS: NavState and RfidRead in;
+// The track-constrained fusion of one crane, without its DDS: NavState, RfidRead and DriveState in;
 // NavCorrection, FusedPose and RailFix out. monorail-rfid-fusion hosts it on DDS;
 // reprocessing feeds it a SinsNode's states and a capture's reads.
 #include <cstdint>
@@ -30,6 +30,8 @@ class FusionNode {
              FusionOutputs outputs);
   /// Reads are taken at the first update at or after their time, whenever they arrive.
   void onRead(const monorail_RfidRead& read);
+  /// Crane control's drive, taken as reads are.
+  void onDrive(const monorail_DriveState& drive);
   /// Each state of an update is answered at once with its correction. A new run (the SINS
   /// aligned anew) starts the fusion again where its last solution was.
   void onState(const monorail_NavState& state);
@@ -39,6 +41,8 @@ class FusionNode {
   void send(const navigation::NavigationCorrection& correction);
   void publishPose(const monorail_NavState& state);
   void publishFixes();
+  /// Logs and reports a change of what the fusion makes of the odometer.
+  void noteOdometer();
 
   FusionNodeSettings settings_;
   navigation::TrackFusion fusion_;
@@ -46,6 +50,7 @@ class FusionNode {
   FusionOutputs outputs_;
   std::uint64_t run_id_ = 0;
   std::uint64_t sequence_ = 0;
+  navigation::OdometerStatus odometer_ = navigation::OdometerStatus::kAbsent;
 };
 
 }  // namespace monorail::nodes

@@ -12,6 +12,9 @@ class Report {
   std::uint64_t samples_out = 0;
   std::uint64_t samples_rejected = 0;
   std::uint64_t samples_lost = 0;
+  /// Running, but with a part of its inputs excluded (the fusion without its odometer):
+  /// ServiceStatus says SERVICE_DEGRADED.
+  bool degraded = false;
   /// A bad sample: counted, logged (the first ten and then every hundredth), kept as the
   /// last error.
   void rejected(const std::string& what);

@@ -1,5 +1,5 @@
-// monorail-rfid-fusion: NavState and RfidRead in; NavCorrection, FusedPose and RailFix out
-// (nodes::FusionNode). Each NavState of an update is answered at once with its correction;
+// monorail-rfid-fusion: NavState, RfidRead and DriveState in; NavCorrection, FusedPose and RailFix
+// out (nodes::FusionNode). Each NavState of an update is answered at once with its correction;
 // reads are taken at the first update at or after their time, whenever they arrive. When the
 // SINS aligns anew (a new run), the fusion starts again where its last solution was.
 // NavStates are handled in Cyclone's receive thread as they arrive (dds::DataListener): the
@@ -21,6 +21,7 @@ class Fusion {
       : crane_id_(settings.crane_id),
         states_(participant, crane_id_),
         reads_(participant, crane_id_),
+        drive_(participant, crane_id_),
         corrections_(participant, crane_id_),
         poses_(participant, crane_id_),
         fixes_(participant, crane_id_),
@@ -33,10 +34,11 @@ class Fusion {
                            [this] { onWake(); });
   }
 
-  /// Reads and the readers' statuses wake the service's own thread.
+  /// Reads, the drive and the readers' statuses wake the service's own thread.
   void attach(dds::WaitSet& waitset) {
     waitset.attach(states_.handle());
     waitset.attach(reads_.handle());
+    waitset.attach(drive_.handle());
   }
   service::Status& status() { return status_; }
   std::mutex& guard() { return guard_; }
@@ -45,9 +47,13 @@ class Fusion {
   void onWake() {
     states_.updateStatus(status_.wire);
     reads_.updateStatus(status_.wire);
-    // Reads first: of what is there, they belong before the updates.
+    drive_.updateStatus(status_.wire);
+    // Reads and the drive first: of what is there, they belong before the updates.
     reads_.takeAll([&](const monorail_RfidRead& read, const dds_sample_info_t& info) {
       if (info.valid_data) node_.onRead(read);
+    });
+    drive_.takeAll([&](const monorail_DriveState& drive, const dds_sample_info_t& info) {
+      if (info.valid_data) node_.onDrive(drive);
     });
     states_.takeAll([&](const monorail_NavState& state, const dds_sample_info_t& info) {
       if (info.valid_data) node_.onState(state);
@@ -58,6 +64,7 @@ class Fusion {
   std::string crane_id_;
   dds::Reader<monorail_NavState> states_;
   dds::Reader<monorail_RfidRead> reads_;
+  dds::Reader<monorail_DriveState> drive_;
   dds::Writer<monorail_NavCorrection> corrections_;
   dds::Writer<monorail_FusedPose> poses_;
   dds::Writer<monorail_RailFix> fixes_;

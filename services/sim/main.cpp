@@ -1,8 +1,8 @@
-// monorail-sim: the simulated crane as a process. It publishes what its IMU and RFID reader
-// would (ImuBatch, RfidRead) and its truth (CraneTruth), on a simulated clock paced at --rate
-// times real time, and drives as crane control would on the StopAdvisory it receives. It
-// judges the navigation against its truth as it goes, and when the crane has stood still at
-// the end of a stop it writes the result and ends.
+// monorail-sim: the simulated crane as a process. It publishes what its IMU, RFID reader and
+// crane control would (ImuBatch, RfidRead, DriveState) and its truth (CraneTruth), on a simulated
+// clock paced at --rate times real time, and drives as crane control would on the StopAdvisory it
+// receives. It judges the navigation against its truth as it goes, and when the crane has stood
+// still at the end of a stop it writes the result and ends.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -54,6 +54,7 @@ class Sim {
         dwell_s_(scenario.motion.start_dwell_s),
         imu_(participant, crane_id_),
         reads_(participant, crane_id_),
+        drive_(participant, crane_id_),
         truth_(participant, crane_id_),
         advisories_(participant, crane_id_),
         poses_(participant, crane_id_),
@@ -72,9 +73,11 @@ class Sim {
       const simulation::SimulatedCrane::Step step = crane_.step();
       const double t_s = navigation::secondsFromNanoseconds(step.imu.t_ns);
       for (const navigation::RfidRead& read : step.reads) publishRead(read);
+      for (const navigation::DriveReading& reading : step.drive) publishDrive(reading);
       if (record_) {
         record_->imu(step.imu);
         for (const navigation::RfidRead& read : step.reads) record_->rfid(read);
+        for (const navigation::DriveReading& reading : step.drive) record_->drive(reading);
       }
       batch_.push_back(step.imu);
       if (static_cast<int>(batch_.size()) >= options_.batch) publishBatch();
@@ -116,10 +119,10 @@ class Sim {
   /// Tags passed without a read, and of those the ones the navigation reported.
   int missedTotal(double final_m) const { return countMissed(final_m, false); }
   int missedDetected(double final_m) const { return countMissed(final_m, true); }
-  /// Writes what the crane published (imu.csv, rfid.csv) and the poses it judged (poses.csv:
-  /// t,chainage_m,sigma_m,truth_m) into `folder`, for reprocessing offline.
+  /// Writes what the crane published (imu.csv, rfid.csv, drive.csv) and the poses it judged
+  /// (poses.csv: t,chainage_m,sigma_m,truth_m) into `folder`, for reprocessing offline.
   navigation::Result<navigation::Success> recordInto(const std::string& folder) {
-    auto sink = adapters::SimulationCsvSink::create(folder);
+    auto sink = adapters::SimulationCsvSink::create(folder, scenario().drive.enabled);
     if (!sink) return sink.error();
     record_ = std::move(sink).value();
     poses_out_ = std::fopen((folder + "/poses.csv").c_str(), "w");
@@ -139,6 +142,11 @@ class Sim {
     monorail_RfidRead sample;
     dds::toDds(crane_id_, ++read_sequence_, read, sample);
     status_.send(reads_, sample);
+  }
+  void publishDrive(const navigation::DriveReading& reading) {
+    monorail_DriveState sample;
+    dds::toDds(crane_id_, ++drive_sequence_, reading, sample);
+    status_.send(drive_, sample);
   }
   void publishBatch() {
     monorail_ImuBatch sample;
@@ -236,6 +244,7 @@ class Sim {
   double dwell_s_;
   dds::Writer<monorail_ImuBatch> imu_;
   dds::Writer<monorail_RfidRead> reads_;
+  dds::Writer<monorail_DriveState> drive_;
   dds::Writer<monorail_CraneTruth> truth_;
   dds::Reader<monorail_StopAdvisory> advisories_;
   dds::Reader<monorail_FusedPose> poses_;
@@ -246,6 +255,7 @@ class Sim {
   std::vector<monorail_ImuIncrement> storage_;
   std::uint64_t batch_sequence_ = 0;
   std::uint64_t read_sequence_ = 0;
+  std::uint64_t drive_sequence_ = 0;
   double last_speed_ = 0.0;
   navigation::StopPhase last_phase_ = navigation::StopPhase::kIdle;
   Evaluation evaluation_;

@@ -1,5 +1,6 @@
 #include "monorail/simulation/rfid_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -58,6 +59,7 @@ navigation::Result<navigation::Success> validate(const ReaderConfig& c) {
            navigation::requireInRange("read_zone_m", c.read_zone_m, 0.05, 20.0),
            navigation::requireInRange("antenna_height_m", c.antenna_height_m, 0.01, 10.0),
            navigation::requireInRange("read_rate_hz", c.read_rate_hz, 1.0, 1000.0),
+           navigation::requireInRange("round_jitter", c.round_jitter, 0.0, 0.9),
            navigation::requireInRange("read_miss_probability", c.read_miss_probability, 0.0, 1.0),
            navigation::requireInRange("tag_miss_probability", c.tag_miss_probability, 0.0, 1.0),
            navigation::requireInRange("rssi_at_1m_dbm", c.rssi_at_1m_dbm, -120.0, 0.0),
@@ -78,7 +80,16 @@ RfidReaderModel::RfidReaderModel(const ReaderConfig& config, const std::vector<T
       in_zone_(tags.size(), false),
       dead_this_pass_(tags.size(), false),
       gaussian_(seed),
-      uniform_engine_(seed ^ 0x9E3779B97F4A7C15ULL) {}
+      uniform_engine_(seed ^ 0x9E3779B97F4A7C15ULL),
+      round_engine_(seed ^ 0xC2B2AE3D27D4EB4FULL) {}
+
+std::int64_t RfidReaderModel::nextRound_ns() {
+  const std::int64_t round_ns = next_round_ns_;
+  const double u = static_cast<double>(round_engine_() >> 11) * 0x1.0p-53;
+  const double period_ns = 1e9 * roundPeriod_s() * (1.0 + config_.round_jitter * (2.0 * u - 1.0));
+  next_round_ns_ += std::max<std::int64_t>(1, std::llround(period_ns));
+  return round_ns;
+}
 
 double RfidReaderModel::uniform() {
   return static_cast<double>(uniform_engine_() >> 11) * 0x1.0p-53;

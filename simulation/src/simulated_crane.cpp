@@ -35,7 +35,8 @@ struct SimulatedCrane::Devices {
         synthesizer(trajectory),
         imu(imuUnit(s, seedOf(run_seed, CraneStream::kImuUnit)),
             seedOf(run_seed, CraneStream::kImuNoise)),
-        reader(s.reader, tags, seedOf(run_seed, CraneStream::kReader)) {}
+        reader(s.reader, tags, seedOf(run_seed, CraneStream::kReader)),
+        drive(s.drive, seedOf(run_seed, CraneStream::kDrive)) {}
 
   TrackGeometry geometry;
   TrackIrregularity vertical;
@@ -46,6 +47,7 @@ struct SimulatedCrane::Devices {
   ImuSynthesizer synthesizer;
   ImuErrorInjector imu;
   RfidReaderModel reader;
+  DriveUnitModel drive;
 };
 
 SimulatedCrane::SimulatedCrane(const SimulationScenario& scenario,
@@ -55,7 +57,8 @@ SimulatedCrane::SimulatedCrane(const SimulationScenario& scenario,
                     seedOf(run_seed, CraneStream::kSurvey))),
       devices_(std::make_unique<Devices>(scenario, driver, tags_, run_seed)),
       period_ns_(static_cast<std::int64_t>(std::llround(1e9 / scenario.imu_rate_hz))),
-      round_ns_(static_cast<std::int64_t>(std::llround(1e9 * devices_->reader.roundPeriod_s()))) {}
+      next_round_ns_(devices_->reader.nextRound_ns()),
+      next_drive_ns_(devices_->drive.period_ns()) {}
 
 SimulatedCrane::~SimulatedCrane() = default;
 
@@ -66,10 +69,17 @@ SimulatedCrane::Step SimulatedCrane::step() {
   devices_->driver.advanceTo(t_s + 2e-3);
   devices_->vibration.extendTo(t_s + 1e-3);
   Step step;
-  for (; next_round_ns_ < t_ns; next_round_ns_ += round_ns_) {
+  for (; next_round_ns_ < t_ns; next_round_ns_ = devices_->reader.nextRound_ns()) {
     const double chainage =
         devices_->trajectory.chainage_m(navigation::secondsFromNanoseconds(next_round_ns_));
     devices_->reader.round(next_round_ns_, chainage, step.reads);
+  }
+  for (; scenario_.drive.enabled && next_drive_ns_ <= t_ns;
+       next_drive_ns_ += devices_->drive.period_ns()) {
+    if (auto reading = devices_->drive.read(next_drive_ns_, devices_->driver, devices_->geometry,
+                                            commanded_mps_)) {
+      step.drive.push_back(*reading);
+    }
   }
   const navigation::ImuSample exact = devices_->synthesizer.sample(t_ns - period_ns_, t_ns);
   step.imu = devices_->imu.apply(exact, navigation::secondsFromNanoseconds(period_ns_));
@@ -78,6 +88,7 @@ SimulatedCrane::Step SimulatedCrane::step() {
 
 void SimulatedCrane::command(double t_s, double speed_mps) {
   devices_->driver.command(t_s, speed_mps);
+  commanded_mps_ = speed_mps;
 }
 
 navigation::Jet SimulatedCrane::truth(double t_s) const {

@@ -10,7 +10,7 @@ namespace monorail::simulation {
 
 namespace {
 
-enum Stream : std::uint64_t { kVertical, kLateral, kImuNoise, kSurvey, kReader, kImuUnit };
+enum Stream : std::uint64_t { kVertical, kLateral, kImuNoise, kSurvey, kReader, kImuUnit, kDrive };
 
 navigation::Result<navigation::Success> prefixed(const char* section,
                                                  navigation::Result<navigation::Success> result) {
@@ -47,7 +47,7 @@ navigation::Result<navigation::Success> validate(const SimulationScenario& s) {
        {prefixed("track", validate(s.track)), prefixed("vertical", validate(s.vertical)),
         prefixed("lateral", validate(s.lateral)), prefixed("crane", validate(s.crane)),
         prefixed("motion", validate(s.motion)), prefixed("tags", validate(s.tags)),
-        prefixed("reader", validate(s.reader))}) {
+        prefixed("reader", validate(s.reader)), validate(s.drive)}) {
     if (!check) return check;
   }
   if (auto rate = navigation::requireInRange("imu.rate_hz", s.imu_rate_hz, 10.0, 1000.0); !rate)
@@ -113,13 +113,22 @@ void simulate(const SimulationScenario& scenario, std::uint64_t seed, Simulation
   }
 
   RfidReaderModel reader(scenario.reader, tags, streamSeed(seed, kReader));
-  const auto round_ns = static_cast<std::int64_t>(std::llround(1e9 * reader.roundPeriod_s()));
   std::vector<navigation::RfidRead> reads;
-  for (std::int64_t t_ns = 0; navigation::secondsFromNanoseconds(t_ns) <= duration_s;
-       t_ns += round_ns) {
+  for (std::int64_t t_ns = reader.nextRound_ns();
+       navigation::secondsFromNanoseconds(t_ns) <= duration_s; t_ns = reader.nextRound_ns()) {
     reads.clear();
     reader.round(t_ns, trajectory.chainage_m(navigation::secondsFromNanoseconds(t_ns)), reads);
     for (const navigation::RfidRead& read : reads) sink.rfid(read);
+  }
+
+  if (!scenario.drive.enabled) return;
+  DriveUnitModel drive(scenario.drive, streamSeed(seed, kDrive));
+  for (std::int64_t t_ns = drive.period_ns();
+       navigation::secondsFromNanoseconds(t_ns) <= duration_s; t_ns += drive.period_ns()) {
+    const double t_s = navigation::secondsFromNanoseconds(t_ns);
+    // The profile is crane control's command: the speed it drives at.
+    const auto reading = drive.read(t_ns, profile, geometry, profile.chainage(t_s).first);
+    if (reading) sink.drive(*reading);
   }
 }
 

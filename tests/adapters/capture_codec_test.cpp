@@ -3,10 +3,12 @@
 // never a crash.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "monorail/adapters/dds/capture_schemas.hpp"
 #include "monorail/adapters/dds/cdr.hpp"
+#include "monorail/adapters/dds/convert.hpp"
 #include "monorail/adapters/dds/endpoints.hpp"
 #include "monorail/adapters/dds/raw_cdr.hpp"
 
@@ -55,6 +57,45 @@ TEST(CdrCodec, AnImuBatchWithItsSequenceRoundTrips) {
   ASSERT_TRUE(back) << back.error().message;
   ASSERT_EQ(back.value()->samples._length, 3u);
   EXPECT_EQ(back.value()->samples._buffer[2].dv_mps[2], samples[2].dv_mps[2]);
+}
+
+TEST(DriveStateCodec, ADriveReadingCrossesTheWireAndBadOnesAreNamed) {
+  navigation::DriveReading reading;
+  reading.t_ns = 300'020'000'000;
+  reading.encoder_count = 4294967290U;
+  reading.brake = navigation::BrakeState::kApplied;
+  reading.mode = navigation::DriveMode::kStopped;
+  reading.fault_flags = navigation::kDriveFaultTraction;
+  monorail_DriveState sample;
+  toDds("crane-2", 17, reading, sample);
+  auto cdr = encode(sample);
+  auto decoded = decode<monorail_DriveState>(cdr);
+  ASSERT_TRUE(decoded) << decoded.error().message;
+  auto back = fromDds(*decoded.value());
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back.value().t_ns, reading.t_ns);
+  EXPECT_EQ(back.value().encoder_count, reading.encoder_count);
+  EXPECT_FALSE(back.value().wheel_speed_mps);
+  EXPECT_EQ(back.value().brake, navigation::BrakeState::kApplied);
+  EXPECT_EQ(back.value().mode, navigation::DriveMode::kStopped);
+  EXPECT_EQ(back.value().fault_flags, navigation::kDriveFaultTraction);
+
+  monorail_DriveState bad = sample;
+  bad.has_wheel_speed = true;
+  bad.wheel_speed_mps = std::nan("");
+  EXPECT_FALSE(fromDds(bad));  // both a count and a speed
+  bad.has_encoder_count = false;
+  auto speed = fromDds(bad);
+  ASSERT_FALSE(speed);
+  EXPECT_NE(speed.error().message.find("DriveState crane 'crane-2' sequence 17: wheel_speed_mps"),
+            std::string::npos)
+      << speed.error().message;
+  bad = sample;
+  const std::int32_t unknown = 7;  // as a foreign writer may put it on the wire
+  std::memcpy(&bad.brake, &unknown, sizeof unknown);
+  auto brake = fromDds(bad);
+  ASSERT_FALSE(brake);
+  EXPECT_NE(brake.error().message.find("unknown brake state 7"), std::string::npos);
 }
 
 TEST(CdrCodec, TruncatedOrGarbageBytesAreErrorsNamingTheType) {

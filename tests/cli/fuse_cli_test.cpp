@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <string>
 
 #include "../adapters/test_files.hpp"
@@ -52,6 +55,33 @@ TEST(FuseCli, FusesASimulatedRunAndReportsItsFixes) {
   const std::string every_other = readFile(dir.path("fused2.csv"));
   EXPECT_LT(std::count(every_other.begin(), every_other.end(), '\n'),
             std::count(fused.begin(), fused.end(), '\n') * 11 / 20);
+}
+
+TEST(FuseCli, TakesTheDrivesOdometerAndRefusesABadDriveFileByLine) {
+  testing::ScratchDirectory dir;
+  ASSERT_TRUE(simulateShortRun(dir));
+  const std::string sim = dir.path("sim");
+  const std::string drive = readFile(sim + "/drive.csv");
+  ASSERT_EQ(drive.rfind("t,encoder_count,wheel_speed_mps,brake,mode,commanded_speed_mps,"
+                        "fault_flags\n",
+                        0),
+            0u);
+  ToolRun run = runTool(fuseArguments(sim, dir.path("fused.csv")));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  run = runTool(fuseArguments(sim, dir.path("with-drive.csv")) + " --drive " + sim + "/drive.csv");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // The odometer changes the solution.
+  EXPECT_NE(readFile(dir.path("with-drive.csv")), readFile(dir.path("fused.csv")));
+  // Garbage on line 3: exit 2, naming the file's line and column.
+  std::string bad = drive;
+  const auto third_line = bad.find('\n', bad.find('\n') + 1) + 1;
+  bad.insert(third_line, "1e3,garbage,,released,automatic,0,0\n");
+  dir.file("bad-drive.csv", bad);
+  run = runTool(fuseArguments(sim, dir.path("bad.csv")) + " --drive " + dir.path("bad-drive.csv"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("bad-drive.csv:3: column 2 (encoder_count)"), std::string::npos)
+      << run.output;
+  EXPECT_FALSE(std::ifstream(dir.path("bad.csv")).good()) << "a half-written file is removed";
 }
 
 /// A crane's configuration as the services read it, for the short run in `sim`: the survey's
@@ -153,6 +183,50 @@ TEST(StopTrialCli, WritesTheSummaryWithEveryKey) {
         "\"missed_tags_total\""}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   }
+}
+
+/// A number of the summary, by its key.
+double summaryNumber(const std::string& summary, const std::string& key) {
+  const auto at = summary.find("\"" + key + "\": ");
+  if (at == std::string::npos) return std::nan("");
+  return std::strtod(summary.c_str() + at + key.size() + 4, nullptr);
+}
+
+TEST(StopTrialCli, EachEncoderFaultIsExcludedWithinASecondAndNoClaimIsFalse) {
+  // The fault strikes 15 s into the drive, at cruise.
+  testing::ScratchDirectory dir;
+  for (const char* fault : {"stuck", "runaway", "dropped"}) {
+    const auto scenario =
+        dir.file(std::string(fault) + ".toml",
+                 kTrialScenario + "[drive]\nfault = \"" + fault + "\"\nfault_at_s = 75.0\n");
+    const ToolRun run =
+        runTool("stop-trial --scenario " + scenario + " --runs 1 --seed 4 --summary " +
+                dir.path(std::string(fault) + ".json"));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const std::string summary = readFile(dir.path(std::string(fault) + ".json"));
+    EXPECT_EQ(summaryNumber(summary, "drive_faults_struck"), 1.0) << fault << "\n" << summary;
+    EXPECT_EQ(summaryNumber(summary, "drive_faults_detected"), 1.0) << fault;
+    EXPECT_LE(summaryNumber(summary, "drive_fault_detection_max_s"), 1.0) << fault;
+    EXPECT_EQ(summaryNumber(summary, "false_in_tolerance_claims"), 0.0) << fault;
+  }
+}
+
+TEST(StopTrialCli, TheBrakesHoldAParkedCraneWhereItStopped) {
+  testing::ScratchDirectory dir;
+  const auto scenario = dir.file("trial.toml", kTrialScenario);
+  ToolRun run = runTool("stop-trial --scenario " + scenario +
+                        " --runs 1 --seed 4 --parked 300 --summary " + dir.path("braked.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string braked = readFile(dir.path("braked.json"));
+  EXPECT_LT(summaryNumber(braked, "parked_drift_max_m"), 0.002) << braked;
+  EXPECT_EQ(summaryNumber(braked, "parked_standing_runs"), 1.0) << braked;
+  // Without the drive the IMU and the tags fuse alone.
+  run = runTool("stop-trial --scenario " + scenario +
+                " --runs 1 --seed 4 --without-drive --summary " + dir.path("alone.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string alone = readFile(dir.path("alone.json"));
+  EXPECT_NE(alone.find("\"drive\": false"), std::string::npos) << alone;
+  EXPECT_NE(summaryNumber(alone, "stop_error_p95_m"), summaryNumber(braked, "stop_error_p95_m"));
 }
 
 TEST(StopTrialCli, ConfiguresTheFilterFromTheCranesCommissioningNotFromTheScenario) {

@@ -84,7 +84,8 @@ double runOnce(std::uint64_t seed) {
       filter.update<1>(fix, alongTrackJacobian(Eigen::Vector3d::UnitX()),
                        Eigen::Matrix<double, 1, 1>(kFixSigma_m * kFixSigma_m), 10.83);
     }
-    filter.feedback(nav, calibration);
+    OdometerErrors odometer;
+    filter.feedback(nav, calibration, odometer);
     strapdown.setState(nav);
     strapdown.setCalibration(calibration);
   }
@@ -125,7 +126,8 @@ TEST(TrackFilter, FeedbackReturnsTheStateTheErrorDescribes) {
       }(),
       Eigen::Matrix3d::Identity() * 1e-12, 1e9);
   ImuCalibration calibration;
-  filter.feedback(nav, calibration);
+  OdometerErrors odometer;
+  filter.feedback(nav, calibration, odometer);
   EXPECT_LT(errorBetween(nav, truth.truth(0)).segment<3>(kPosition).norm(), 1e-5);
 }
 

@@ -26,6 +26,8 @@ struct Recording final : simulation::SimulationSink {
   void imu(const ImuSample& sample) override { samples.push_back(sample); }
   void truth(const simulation::TruthRow& row) override { truths.push_back(row); }
   void rfid(const RfidRead& read) override { reads.push_back(read); }
+  void drive(const DriveReading& reading) override { drive_readings.push_back(reading); }
+  std::vector<DriveReading> drive_readings;
 };
 
 Recording record(const simulation::SimulationScenario& scenario, std::uint64_t seed) {

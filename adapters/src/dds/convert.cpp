@@ -34,6 +34,16 @@ bool allFinite(const double (&values)[N]) {
   return true;
 }
 
+/// An enumeration's value as the wire holds it, 32 bits: read as the C enumeration, a value
+/// outside its enumerators would be undefined behaviour in C++.
+template <typename Enum>
+std::int32_t wireValue(const Enum& field) {
+  static_assert(sizeof(Enum) == sizeof(std::int32_t));
+  std::int32_t value = 0;
+  std::memcpy(&value, &field, sizeof value);
+  return value;
+}
+
 /// "ImuBatch crane 7 sequence 12: " to begin an error.
 std::string where(const char* topic, const char* crane_id, std::size_t capacity,
                   std::uint64_t sequence) {
@@ -269,6 +279,66 @@ navigation::Result<navigation::RfidRead> fromDds(const monorail_RfidRead& in) {
                               in.rssi_dbm};
 }
 
+// The navigation's enumerations list their values in the IDL's order.
+static_assert(static_cast<int>(navigation::BrakeState::kFault) == monorail_BRAKE_FAULT);
+static_assert(static_cast<int>(navigation::DriveMode::kAutomatic) == monorail_DRIVE_AUTOMATIC);
+static_assert(static_cast<int>(navigation::OdometerStatus::kFaultReported) ==
+              monorail_ODOMETER_FAULT_REPORTED);
+
+void toDds(const std::string& crane_id, std::uint64_t sequence,
+           const navigation::DriveReading& reading, monorail_DriveState& out) {
+  out = {};
+  static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
+  out.sequence_number = sequence;
+  out.t_ns = reading.t_ns;
+  out.has_encoder_count = reading.encoder_count.has_value();
+  out.encoder_count = reading.encoder_count.value_or(0);
+  out.has_wheel_speed = reading.wheel_speed_mps.has_value();
+  out.wheel_speed_mps = reading.wheel_speed_mps.value_or(0.0);
+  // The navigation's enumerations list their values in the IDL's order.
+  out.brake = static_cast<monorail_BrakeState>(reading.brake);
+  out.mode = static_cast<monorail_DriveMode>(reading.mode);
+  out.commanded_speed_mps = reading.commanded_speed_mps;
+  out.fault_flags = reading.fault_flags;
+}
+
+navigation::Result<navigation::DriveReading> fromDds(const monorail_DriveState& in) {
+  const std::string at = where("DriveState", in.crane_id, sizeof in.crane_id, in.sequence_number);
+  if (in.has_encoder_count && in.has_wheel_speed) {
+    return navigation::Error{at + "both an encoder count and a wheel speed"};
+  }
+  constexpr double kMaxSpeed_mps = 100.0;
+  const auto speed = [&](const char* field,
+                         double value) -> navigation::Result<navigation::Success> {
+    if (std::isfinite(value) && std::abs(value) <= kMaxSpeed_mps) return navigation::Success{};
+    return navigation::Error{at + field + ": expected a finite speed within +-100 m/s, got " +
+                             std::to_string(value)};
+  };
+  if (auto commanded = speed("commanded_speed_mps", in.commanded_speed_mps); !commanded) {
+    return commanded.error();
+  }
+  if (in.has_wheel_speed) {
+    if (auto wheel = speed("wheel_speed_mps", in.wheel_speed_mps); !wheel) return wheel.error();
+  }
+  if (const std::int32_t brake = wireValue(in.brake);
+      brake < monorail_BRAKE_RELEASED || brake > monorail_BRAKE_FAULT) {
+    return navigation::Error{at + "unknown brake state " + std::to_string(brake)};
+  }
+  if (const std::int32_t mode = wireValue(in.mode);
+      mode < monorail_DRIVE_STOPPED || mode > monorail_DRIVE_AUTOMATIC) {
+    return navigation::Error{at + "unknown drive mode " + std::to_string(mode)};
+  }
+  navigation::DriveReading reading;
+  reading.t_ns = in.t_ns;
+  if (in.has_encoder_count) reading.encoder_count = in.encoder_count;
+  if (in.has_wheel_speed) reading.wheel_speed_mps = in.wheel_speed_mps;
+  reading.brake = static_cast<navigation::BrakeState>(in.brake);
+  reading.mode = static_cast<navigation::DriveMode>(in.mode);
+  reading.commanded_speed_mps = in.commanded_speed_mps;
+  reading.fault_flags = in.fault_flags;
+  return reading;
+}
+
 void toDds(const std::string& crane_id, const navigation::FixRecord& fix, monorail_RailFix& out) {
   out = {};
   static_cast<void>(copyKey(out.crane_id, sizeof out.crane_id, crane_id, "crane_id"));
@@ -325,6 +395,9 @@ void toDds(const std::string& crane_id, const navigation::FusedState& state,
   out.lon_deg = state.position.lon_rad * 180.0 / M_PI;
   out.h_m = state.position.h_m;
   copyQuaternion(state.q_nb, out.q_nb);
+  // The navigation's enumerations list their values in the IDL's order.
+  out.odometer = static_cast<monorail_OdometerStatus>(state.odometer);
+  out.brake_applied = state.brake_applied;
 }
 
 navigation::Result<navigation::FusedState> fromDds(const monorail_FusedPose& in) {
@@ -362,6 +435,12 @@ navigation::Result<navigation::FusedState> fromDds(const monorail_FusedPose& in)
   state.protection_level_m = in.protection_level_m;
   state.position = {in.lat_deg * M_PI / 180.0, in.lon_deg * M_PI / 180.0, in.h_m};
   state.q_nb = q.value();
+  if (const std::int32_t odometer = wireValue(in.odometer);
+      odometer < monorail_ODOMETER_ABSENT || odometer > monorail_ODOMETER_FAULT_REPORTED) {
+    return navigation::Error{at + "unknown odometer status " + std::to_string(odometer)};
+  }
+  state.odometer = static_cast<navigation::OdometerStatus>(in.odometer);
+  state.brake_applied = in.brake_applied;
   return state;
 }
 

@@ -20,6 +20,7 @@ TopicQos qosOf(TopicKind kind) {
   switch (kind) {
     case TopicKind::kImuBatch:
     case TopicKind::kNavState:
+    case TopicKind::kDriveState:
       return {0, false, DDS_SECS(1), DDS_SECS(2)};
     case TopicKind::kNavCorrection:
       return {0, false, none, DDS_SECS(2)};

@@ -190,12 +190,38 @@ void readReader(SectionReader& r, simulation::ReaderConfig& c) {
   r.number("read_zone_m", c.read_zone_m);
   r.number("antenna_height_m", c.antenna_height_m);
   r.number("read_rate_hz", c.read_rate_hz);
+  r.number("round_jitter", c.round_jitter);
   r.number("read_miss_probability", c.read_miss_probability);
   r.number("tag_miss_probability", c.tag_miss_probability);
   r.number("rssi_at_1m_dbm", c.rssi_at_1m_dbm);
   r.number("path_loss_exponent", c.path_loss_exponent);
   r.number("rssi_noise_dbm", c.rssi_noise_dbm);
   r.integer64("timestamp_resolution_ns", c.timestamp_resolution_ns);
+}
+
+void readDrive(SectionReader& r, simulation::DriveUnitConfig& c) {
+  r.boolean("enabled", c.enabled);
+  r.number("rate_hz", c.rate_hz);
+  r.number("metres_per_count", c.metres_per_count);
+  r.boolean("reports_speed", c.reports_speed);
+  r.number("speed_noise_mps", c.speed_noise_mps);
+  r.number("scale_error_min", c.scale_error_min);
+  r.number("scale_error_max", c.scale_error_max);
+  r.number("latency_s", c.latency_s);
+  r.number("creep_per_mps2", c.creep_per_mps2);
+  r.number("slip_events_per_m", c.slip_events_per_m);
+  r.number("slip_event_m", c.slip_event_m);
+  r.number("slip_event_s", c.slip_event_s);
+  r.number("brake_delay_s", c.brake_delay_s);
+  std::string fault = "none";
+  r.text("fault", fault);
+  if (auto named = simulation::driveFaultNamed(fault)) {
+    c.fault = named.value();
+  } else if (const toml::node* node = r.node("fault")) {
+    r.fail(*node, "fault", "expected none, stuck, runaway or dropped");
+  }
+  r.number("fault_at_s", c.fault_at_s);
+  r.number("runaway_mps", c.runaway_mps);
 }
 
 navigation::Result<navigation::Success> readTrack(const std::string& path, const toml::table& table,
@@ -294,6 +320,7 @@ navigation::Result<simulation::SimulationScenario> loadScenario(const std::strin
            readSection("imu", [&](SectionReader& r) { readImu(r, scenario); }),
            readSection("tags", [&](SectionReader& r) { readTags(r, scenario.tags); }),
            readSection("reader", [&](SectionReader& r) { readReader(r, scenario.reader); }),
+           readSection("drive", [&](SectionReader& r) { readDrive(r, scenario.drive); }),
            top.finish(),
        }) {
     if (!done) return done.error();

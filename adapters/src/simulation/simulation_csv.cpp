@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "monorail/adapters/drive_csv.hpp"
 #include "monorail/adapters/rfid_csv.hpp"
 
 namespace monorail::adapters {
@@ -12,7 +13,7 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 }  // namespace
 
 navigation::Result<std::unique_ptr<SimulationCsvSink>> SimulationCsvSink::create(
-    const std::string& folder) {
+    const std::string& folder, bool drive) {
   std::unique_ptr<SimulationCsvSink> sink(new SimulationCsvSink());
   auto imu = ImuCsvWriter::create(folder + "/imu.csv");
   if (!imu) return imu.error();
@@ -32,6 +33,11 @@ navigation::Result<std::unique_ptr<SimulationCsvSink>> SimulationCsvSink::create
     auto created = CsvFileWriter::create(folder + file.name, file.header);
     if (!created) return created.error();
     *file.file = std::move(created).value();
+  }
+  if (drive) {
+    auto created = CsvFileWriter::create(folder + "/drive.csv", kDriveCsvHeader);
+    if (!created) return created.error();
+    sink->drive_ = std::move(created).value();
   }
   return sink;
 }
@@ -72,9 +78,16 @@ void SimulationCsvSink::rfid(const navigation::RfidRead& read) {
   rfid_->endRow();
 }
 
+void SimulationCsvSink::drive(const navigation::DriveReading& reading) {
+  if (!drive_) return;  // created without drive.csv
+  appendDriveRow(drive_->row(), reading);
+  drive_->endRow();
+}
+
 navigation::Result<navigation::Success> SimulationCsvSink::close() {
   navigation::Result<navigation::Success> first = imu_->close();
-  for (CsvFileWriter* file : {rfid_.get(), truth_.get(), track_.get(), tags_.get()}) {
+  for (CsvFileWriter* file : {rfid_.get(), truth_.get(), track_.get(), tags_.get(), drive_.get()}) {
+    if (file == nullptr) continue;
     auto closed = file->close();
     if (first && !closed) first = closed;
   }

@@ -1,13 +1,16 @@
-// `monorail fuse`: IMU and RFID files with the surveyed track to the fused solution along it.
+// `monorail fuse`: IMU, RFID and drive files with the surveyed track to the fused solution
+// along it.
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "../../common/service.hpp"
 #include "checked_imu_stream.hpp"
 #include "commands.hpp"
 #include "monorail/adapters/csv.hpp"
+#include "monorail/adapters/drive_csv.hpp"
 #include "monorail/adapters/rfid_csv.hpp"
 #include "monorail/adapters/track_files.hpp"
 #include "monorail/navigation/track_navigator.hpp"
@@ -123,12 +126,32 @@ class FuseOutputs {
   FuseCounts counts_;
 };
 
-/// Feeds the IMU samples and the reads, merged in time order (a read follows the samples up
-/// to its time), to the navigator and its outputs to the files.
+/// The drive's readings up to `t_ns` to the navigator, before the sample of that time as the
+/// simulated crane and reprocessing give them, from `drive` (none: no drive file).
+Result<navigation::Success> takeDriveUntil(std::int64_t t_ns, adapters::DriveCsvReader* drive,
+                                           std::optional<navigation::DriveReading>& next,
+                                           navigation::TrackNavigator& navigator) {
+  if (drive == nullptr) return navigation::Success{};
+  while (true) {
+    if (!next) {
+      auto reading = drive->next();
+      if (!reading) return reading.error();
+      if (!reading.value()) return navigation::Success{};
+      next = reading.value();
+    }
+    if (next->t_ns > t_ns) return navigation::Success{};
+    navigator.addDrive(*next);
+    next.reset();
+  }
+}
+
+/// Feeds the IMU samples, the reads and the drive's readings, merged in time order (a read
+/// follows the samples up to its time), to the navigator and its outputs to the files.
 Result<navigation::Success> fuse(navigation::TrackNavigator& navigator, CheckedImuStream& imu,
-                                 adapters::RfidCsvReader& rfid, FuseOutputs& outputs,
-                                 double align_s) {
+                                 adapters::RfidCsvReader& rfid, adapters::DriveCsvReader* drive,
+                                 FuseOutputs& outputs, double align_s) {
   auto read = rfid.next();
+  std::optional<navigation::DriveReading> next_drive;
   while (true) {
     auto sample = imu.next();
     if (!sample) return sample.error();
@@ -138,6 +161,9 @@ Result<navigation::Success> fuse(navigation::TrackNavigator& navigator, CheckedI
       read = rfid.next();
     }
     if (!read) return read.error();
+    if (auto taken = takeDriveUntil(sample.value()->t_ns, drive, next_drive, navigator); !taken) {
+      return taken.error();
+    }
     auto fused = navigator.addImu(*sample.value());
     if (!fused) return Error{imu.where() + ": " + fused.error().message};
     if (fused.value()) outputs.fused(*fused.value());
@@ -197,10 +223,17 @@ Result<FuseCounts> run(const FuseOptions& options) {
   CheckedImuStream imu(std::move(imu_reader).value());
   auto rfid = adapters::RfidCsvReader::open(options.rfid_path);
   if (!rfid) return rfid.error();
+  std::optional<adapters::DriveCsvReader> drive;
+  if (options.drive_path) {
+    auto opened = adapters::DriveCsvReader::open(*options.drive_path);
+    if (!opened) return opened.error();
+    drive.emplace(std::move(opened).value());
+  }
   auto outputs = FuseOutputs::create(options);
   if (!outputs) return outputs.error();
   navigation::TrackNavigator navigator(map.value(), config);
-  auto fused = fuse(navigator, imu, rfid.value(), outputs.value(), config.align_s);
+  auto fused = fuse(navigator, imu, rfid.value(), drive ? &*drive : nullptr, outputs.value(),
+                    config.align_s);
   auto closed = outputs.value().close();
   if (fused && !closed) fused = closed.error();
   if (!fused) {

@@ -15,6 +15,7 @@
 #include "monorail/adapters/dds/capture_channels.hpp"
 #include "monorail/adapters/dds/cdr.hpp"
 #include "monorail/navigation/coning_sculling.hpp"
+#include "monorail/navigation/odometer.hpp"
 
 namespace monorail::tool {
 
@@ -345,6 +346,24 @@ std::string stopRow(const CraneSeries& s, const Stop& stop) {
          cell("%+.3f", outcome.truth_less_target_m) + " |\n";
 }
 
+/// What the fusion made of the odometer, pose by pose, and how many poses the brakes held.
+std::string drivePoses(const std::vector<monorail_FusedPose>& poses) {
+  std::map<int, std::size_t> by_status;
+  std::size_t braked = 0;
+  for (const auto& p : poses) {
+    if (p.status == monorail_POSE_ALIGNING) continue;
+    ++by_status[p.odometer];
+    braked += p.brake_applied ? 1 : 0;
+  }
+  std::string line = "Poses by the odometer's status:";
+  for (const auto& [status, count] : by_status) {
+    line += std::string(" ") +
+            navigation::toString(static_cast<navigation::OdometerStatus>(status)) + " " +
+            std::to_string(count) + ";";
+  }
+  return line + " with the brakes applied " + std::to_string(braked) + ".";
+}
+
 void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s) {
   const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
   md << "## " << crane << "\n\n";
@@ -381,6 +400,7 @@ void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s)
   md << "\n### Tag fixes\n\naccepted " << fix_kinds[monorail_FIX_ACCEPTED] << ", rejected "
      << fix_kinds[monorail_FIX_REJECTED] << ", missed tags " << fix_kinds[monorail_FIX_MISSED_TAG]
      << ", unknown tags " << fix_kinds[monorail_FIX_UNKNOWN_TAG] << "\n";
+  md << "\n### Crane control's drive\n\n" << drivePoses(s.poses) << "\n";
   // Gaps: IMU samples more than one and a half periods apart, poses more than a second.
   std::vector<std::int64_t> times = s.imu_times_ns;
   std::vector<std::int64_t> steps;

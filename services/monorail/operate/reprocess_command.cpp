@@ -35,7 +35,7 @@ namespace monorail::tool {
 
 namespace {
 
-const char* const kInputs[] = {"ImuBatch", "RfidRead", "StopTarget"};
+const char* const kInputs[] = {"ImuBatch", "RfidRead", "DriveState", "StopTarget"};
 const char* const kOutputs[] = {"NavState", "NavCorrection", "FusedPose", "RailFix",
                                 "StopAdvisory"};
 
@@ -178,12 +178,16 @@ class Chain {
             [this](const monorail_StopAdvisory& a) { record("StopAdvisory", dds::encode(a)); }) {}
 
   void setReads(std::vector<dds::Decoded<monorail_RfidRead>> reads) { reads_ = std::move(reads); }
+  void setDrive(std::vector<dds::Decoded<monorail_DriveState>> drive) { drive_ = std::move(drive); }
   void setTargets(std::vector<dds::TimedTarget> targets) { targets_ = std::move(targets); }
 
   void onBatch(const monorail_ImuBatch& batch, std::uint64_t log_time_ns) {
     log_time_ns_ = log_time_ns;
     while (next_read_ < reads_.size() && reads_[next_read_]->t_ns <= batch.sensor_t_ns) {
       fusion_.onRead(*reads_[next_read_++]);
+    }
+    while (next_drive_ < drive_.size() && drive_[next_drive_]->t_ns <= batch.sensor_t_ns) {
+      fusion_.onDrive(*drive_[next_drive_++]);
     }
     sins_.onBatch(batch);
   }
@@ -239,6 +243,8 @@ class Chain {
   std::optional<monorail_NavCorrection> pending_correction_;
   std::vector<dds::Decoded<monorail_RfidRead>> reads_;
   std::size_t next_read_ = 0;
+  std::vector<dds::Decoded<monorail_DriveState>> drive_;
+  std::size_t next_drive_ = 0;
   std::vector<dds::TimedTarget> targets_;
   std::size_t next_target_ = 0;
   std::uint64_t log_time_ns_ = 0;
@@ -404,20 +410,21 @@ std::optional<std::uint64_t> firstRunId(const mcap::Contents& capture, const Cha
   return std::nullopt;
 }
 
-/// The crane's recorded tag reads, in the order received.
-std::vector<dds::Decoded<monorail_RfidRead>> recordedReads(const mcap::Contents& capture,
-                                                           const Channels& channels,
-                                                           BadInputs& bad) {
-  std::vector<dds::Decoded<monorail_RfidRead>> reads;
+/// The crane's recorded samples of an input topic (tag reads, the drive), in the order
+/// received.
+template <typename T>
+std::vector<dds::Decoded<T>> recordedInputs(const mcap::Contents& capture, const Channels& channels,
+                                            const char* topic, BadInputs& bad) {
+  std::vector<dds::Decoded<T>> samples;
   for (const mcap::Message& m : capture.messages) {
-    if (!isDataInput(channels, m, "RfidRead")) continue;
-    auto read = dds::decode<monorail_RfidRead>(m.data);
-    if (read)
-      reads.push_back(std::move(read).value());
+    if (!isDataInput(channels, m, topic)) continue;
+    auto sample = dds::decode<T>(m.data);
+    if (sample)
+      samples.push_back(std::move(sample).value());
     else
-      bad.note("RfidRead", m, read.error());
+      bad.note(topic, m, sample.error());
   }
-  return reads;
+  return samples;
 }
 
 struct BatchesFed {
@@ -497,7 +504,8 @@ int runReprocess(const ReprocessOptions& options) {
 
   BadInputs bad;
   Chain chain(settings.value());
-  chain.setReads(recordedReads(capture.value(), channels, bad));
+  chain.setReads(recordedInputs<monorail_RfidRead>(capture.value(), channels, "RfidRead", bad));
+  chain.setDrive(recordedInputs<monorail_DriveState>(capture.value(), channels, "DriveState", bad));
   chain.setTargets(dds::timedTargets(capture.value(), crane));
   const BatchesFed fed =
       feedBatches(capture.value(), channels, firstRunId(capture.value(), channels), chain, bad);

@@ -1,5 +1,6 @@
-// `monorail simulate`: a scenario file and a seed to imu.csv, rfid.csv, truth.csv, track.csv
-// and tags.csv; the same scenario and seed give the same files, byte for byte.
+// `monorail simulate`: a scenario file and a seed to imu.csv, rfid.csv, truth.csv, track.csv,
+// tags.csv and (with a drive) drive.csv; the same scenario and seed give the same files, byte for
+// byte.
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
@@ -20,7 +21,7 @@ navigation::Result<navigation::Success> run(const SimulateOptions& options) {
   if (error) {
     return navigation::Error{options.out_dir + ": cannot create the folder: " + error.message()};
   }
-  auto sink = adapters::SimulationCsvSink::create(options.out_dir);
+  auto sink = adapters::SimulationCsvSink::create(options.out_dir, scenario.value().drive.enabled);
   if (!sink) return sink.error();
   simulation::simulate(scenario.value(), options.seed, *sink.value());
   return sink.value()->close();

@@ -54,7 +54,11 @@ std::string summaryJson(const StopTrialOptions& options, const experiments::Stop
   field("missed_tags_detected", std::to_string(s.missed_tags_detected));
   field("missed_tags_total", std::to_string(s.missed_tags_total));
   field("fixes_accepted", std::to_string(s.fixes_accepted));
-  field("fixes_rejected", std::to_string(s.fixes_rejected), true);
+  field("fixes_rejected", std::to_string(s.fixes_rejected));
+  field("drive", options.without_drive ? "false" : "true");
+  field("drive_faults_struck", std::to_string(s.faults_struck));
+  field("drive_faults_detected", std::to_string(s.faults_detected));
+  field("drive_fault_detection_max_s", jsonNumber(s.fault_detection_max_s), true);
   return json + "}\n";
 }
 
@@ -78,6 +82,7 @@ navigation::Result<navigation::Success> takeCommissioning(const StopTrialOptions
     if (!named) return navigation::Error{"--compensation: " + named.error().message};
     config.navigator.compensation = named.value();
   }
+  if (options.without_drive) config.navigator.odometer.enabled = false;
   return navigation::Success{};
 }
 
@@ -121,10 +126,12 @@ int runStopTrial(const StopTrialOptions& options) {
   std::printf(
       "monorail stop-trial: %d runs; stop error p95 %.4f m; along-track error p95 %.4f m; "
       "NEES %.3f; 95 %% interval holds %.4f, protection level %.6f; %d held in tolerance, %d "
-      "false claims; parked drift %.4f m; missed tags %d of %d detected; summary in %s\n",
+      "false claims; parked drift %.4f m; missed tags %d of %d detected; drive faults %d of %d "
+      "detected, within %.2f s; summary in %s\n",
       options.runs, s.stop_error_p95_m, s.along_track_error_p95_m, s.nees_mean, s.interval_coverage,
       s.protection_coverage, s.held_in_tolerance, s.false_in_tolerance_claims, s.parked_drift_max_m,
-      s.missed_tags_detected, s.missed_tags_total, options.summary_path.c_str());
+      s.missed_tags_detected, s.missed_tags_total, s.faults_detected, s.faults_struck,
+      s.fault_detection_max_s, options.summary_path.c_str());
   return kExitOk;
 }
 

@@ -39,4 +39,8 @@ class LineReader {
   std::string read_error_;
 };
 
+/// Opens a CSV file and reads past its header, which must be `header` (blank and '#' lines
+/// before it skipped); the error names the file, and the line of a wrong header.
+navigation::Result<LineReader> openPastHeader(const std::string& path, std::string_view header);
+
 }  // namespace monorail::adapters

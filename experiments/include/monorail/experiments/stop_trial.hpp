@@ -4,6 +4,7 @@
 // the navigation fuses the simulated IMU and RFID reader. Each run depends only on the
 // scenario, the seed and its index, so runs may go in parallel and still give the same result.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "monorail/navigation/driver_model.hpp"
@@ -54,6 +55,9 @@ struct StopRunResult {
   int missed_tags_detected = 0;  ///< of those, reported by the navigation
   int fixes_accepted = 0;
   int fixes_rejected = 0;
+  /// With a drive fault in the scenario that struck while the crane moved: how long after it
+  /// the fusion excluded the odometer (negative: never).
+  std::optional<double> fault_detection_s;
 };
 
 /// The seed of run `run` of the trial with `seed`: the simulated crane's (SimulatedCrane).
@@ -83,6 +87,9 @@ struct StopTrialSummary {
   int missed_tags_total = 0;
   int fixes_accepted = 0;
   int fixes_rejected = 0;
+  int faults_struck = 0;    ///< runs whose drive fault struck while the crane moved
+  int faults_detected = 0;  ///< of those, runs whose fusion excluded the odometer
+  double fault_detection_max_s = 0.0;
 };
 
 /// Runs 0 .. runs-1 on `threads` threads, and sums them up.

@@ -13,8 +13,10 @@
 #include <vector>
 
 #include "monorail/navigation/alignment.hpp"
+#include "monorail/navigation/drive_reading.hpp"
 #include "monorail/navigation/inertial_navigator.hpp"
 #include "monorail/navigation/integrity.hpp"
+#include "monorail/navigation/odometer.hpp"
 #include "monorail/navigation/rfid_pass.hpp"
 #include "monorail/navigation/strapdown.hpp"
 #include "monorail/navigation/track_filter.hpp"
@@ -42,6 +44,11 @@ struct FusedState {
   /// configured integrity risk.
   double protection_level_m = 0.0;
   double sigma_speed_mps = 0.0;
+  OdometerStatus odometer = OdometerStatus::kAbsent;
+  bool brake_applied = false;  ///< as the drive last reported it
+                               /// The odometer's errors as estimated, and their sigmas.
+  OdometerErrors odometer_errors;
+  OdometerErrors sigma_odometer_errors;
   Geodetic position;
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
@@ -78,10 +85,15 @@ class TrackFusion {
   /// after its time, so the result does not depend on when it arrived. Reads before the
   /// start are dropped: there is no chainage yet to time a pass by.
   void addRead(const RfidRead& read);
+  /// One reading of the drive, in any order against the updates, as reads are; before the
+  /// start too. The start drops those before its time.
+  void addDrive(const DriveReading& reading);
 
   const FusedState& latest() const { return latest_; }
   std::vector<FixRecord> takeFixRecords();
   std::vector<RfidEvent> takeRfidEvents();
+  /// Why drive readings were refused since the last call (out of order, not finite).
+  std::vector<std::string> takeDriveErrors();
 
  private:
   struct CorrectionMark {
@@ -94,6 +106,20 @@ class TrackFusion {
     double dt_s;
   };
   void takeReadsUntil(std::int64_t t_ns);
+  /// Takes the drive's readings up to the state's time, and the odometer's speeds they close.
+  void takeDriveUntil(const EarthNavState& state, const TrackProjection& projection,
+                      const Eigen::Vector3d& tangent);
+  /// One window's wheel speed against the IMU's speed along the rail then.
+  void applyWheelSpeed(const WheelSpeed& wheel, const EarthNavState& state,
+                       const TrackProjection& projection, const Eigen::Vector3d& tangent);
+  /// Keeps the chainage where the brakes first held the crane, while they hold it.
+  void holdWhereBraked(EarthNavState& state);
+  /// The IMU's speed along the rail over the rail point's, where the IMU is off the centre line.
+  double railSpeedShare(const TrackProjection& projection) const;
+  /// The navigation's speed along the rail at t_ns; none before the velocity changes
+  /// remembered.
+  std::optional<double> speedAt(std::int64_t t_ns, const EarthNavState& state,
+                                const Eigen::Vector3d& tangent) const;
   /// The scale factors' and misalignments' share of the noise over what the rail turned.
   void addRailTurnNoise(double chainage_m);
   void noteVelocityChange(const InertialUpdate& update);
@@ -127,7 +153,12 @@ class TrackFusion {
   std::int64_t last_constraint_ns_ = 0;
   double last_chainage_m_ = 0.0;
   FusedState latest_;
-  std::vector<RfidRead> pending_reads_;  ///< by time, not yet taken
+  std::vector<RfidRead> pending_reads_;      ///< by time, not yet taken
+  std::vector<DriveReading> pending_drive_;  ///< by time, not yet taken
+  Odometer odometer_;
+  OdometerErrors odometer_errors_;
+  std::optional<double> held_chainage_m_;  ///< where the brakes hold the crane
+  std::vector<std::string> drive_errors_;
   double along_track_correction_m_ = 0.0;
   std::deque<CorrectionMark> corrections_;
   std::deque<VelocityChange> velocity_changes_;

@@ -25,6 +25,8 @@ class TrackNavigator {
   Result<std::optional<FusedState>> addImu(const ImuSample& sample);
   /// One RFID read.
   void addRead(const RfidRead& read) { fusion_.addRead(read); }
+  /// One reading of the drive.
+  void addDrive(const DriveReading& reading) { fusion_.addDrive(reading); }
 
   std::vector<FixRecord> takeFixRecords() { return fusion_.takeFixRecords(); }
   std::vector<RfidEvent> takeRfidEvents() { return fusion_.takeRfidEvents(); }

@@ -4,6 +4,7 @@
 // (inertial_navigator.hpp, track_fusion.hpp) and the offline TrackNavigator take it.
 #include "monorail/navigation/imu_specification.hpp"
 #include "monorail/navigation/integrity.hpp"
+#include "monorail/navigation/odometer.hpp"
 #include "monorail/navigation/result.hpp"
 #include "monorail/navigation/rfid_pass.hpp"
 
@@ -83,6 +84,7 @@ struct TrackNavigatorConfig {
   int integrity_rejections = 2;
   RfidPassConfig pass;
   IntegrityConfig integrity;
+  OdometerConfig odometer;  ///< crane control's drive, when it reports one
 };
 
 Result<Success> validate(const TrackNavigatorConfig& config);

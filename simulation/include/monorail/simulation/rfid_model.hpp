@@ -33,15 +33,20 @@ std::vector<Tag> layTags(const TagLayoutConfig& config, double track_length_m, s
 struct ReaderConfig {
   int reader_id = 1;
   int antenna = 1;
-  double antenna_offset_m = 0.0;       ///< antenna ahead of the IMU along the rail
-  double read_zone_m = 1.2;            ///< length of rail over which a tag can answer
-  double antenna_height_m = 0.3;       ///< antenna to tag at closest approach
-  double read_rate_hz = 40.0;          ///< inventory rounds per second (Gen2, one tag in view)
-  double read_miss_probability = 0.1;  ///< a round in the zone without a read
-  double tag_miss_probability = 0.02;  ///< a whole pass without a read
-  double rssi_at_1m_dbm = -55.0;       ///< link budget of the reader, antenna and tag
-  double path_loss_exponent = 2.0;     ///< free space
-  double rssi_noise_dbm = 2.0;         ///< 1 sigma, multipath and tag orientation
+  double antenna_offset_m = 0.0;  ///< antenna ahead of the IMU along the rail
+  double read_zone_m = 1.2;       ///< length of rail over which a tag can answer
+  double antenna_height_m = 0.3;  ///< antenna to tag at closest approach
+  double read_rate_hz = 40.0;     ///< inventory rounds per second (Gen2, one tag in view)
+  /// A round lasts its period times 1 +- this, uniformly: Gen2 rounds vary with their slots and
+  /// replies. Rounds of a fixed period phase-lock to tags a whole number of rounds apart at a
+  /// steady cruise, and every pass's edges then fall alike (measured: fixes 2 cm early on
+  /// average at 2 m/s, docs/decisions/0020-the-drive-odometer.md).
+  double round_jitter = 0.2;
+  double read_miss_probability = 0.1;                ///< a round in the zone without a read
+  double tag_miss_probability = 0.02;                ///< a whole pass without a read
+  double rssi_at_1m_dbm = -55.0;                     ///< link budget of the reader, antenna and tag
+  double path_loss_exponent = 2.0;                   ///< free space
+  double rssi_noise_dbm = 2.0;                       ///< 1 sigma, multipath and tag orientation
   std::int64_t timestamp_resolution_ns = 1'000'000;  ///< reader clock: 1 ms
 };
 
@@ -52,6 +57,8 @@ class RfidReaderModel {
  public:
   RfidReaderModel(const ReaderConfig& config, const std::vector<Tag>& tags, std::uint64_t seed);
   double roundPeriod_s() const { return 1.0 / config_.read_rate_hz; }
+  /// The time of the next round, from 0 on: each call one round later.
+  std::int64_t nextRound_ns();
   /// One inventory round at t with the IMU at chainage s; appends the reads it makes.
   void round(std::int64_t t_ns, double imu_chainage_m, std::vector<navigation::RfidRead>& reads);
 
@@ -62,6 +69,8 @@ class RfidReaderModel {
   std::vector<bool> dead_this_pass_;
   GaussianSource gaussian_;
   std::mt19937_64 uniform_engine_;
+  std::mt19937_64 round_engine_;
+  std::int64_t next_round_ns_ = 0;
   double uniform();
 };
 

@@ -27,6 +27,7 @@ class SimulatedCrane {
     navigation::ImuSample imu;  ///< the sample ending now, with the IMU's errors
     std::vector<navigation::RfidRead>
         reads;  ///< of the reader's rounds since the last step, in time order
+    std::vector<navigation::DriveReading> drive;  ///< crane control's, since the last step
   };
   /// Advances one IMU period.
   Step step();
@@ -56,8 +57,9 @@ class SimulatedCrane {
   std::vector<Tag> tags_;
   std::unique_ptr<Devices> devices_;
   std::int64_t period_ns_;
-  std::int64_t round_ns_;
-  std::int64_t next_round_ns_ = 0;
+  std::int64_t next_round_ns_;
+  std::int64_t next_drive_ns_;
+  double commanded_mps_ = 0.0;
   std::int64_t k_ = 0;
 };
 
@@ -70,6 +72,7 @@ enum class CraneStream : std::uint64_t {
   kReader,
   kTarget,
   kImuUnit,
+  kDrive,
 };
 
 }  // namespace monorail::simulation

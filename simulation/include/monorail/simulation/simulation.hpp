@@ -7,6 +7,7 @@
 
 #include "monorail/navigation/track_map.hpp"
 #include "monorail/simulation/cab_trajectory.hpp"
+#include "monorail/simulation/drive_unit.hpp"
 #include "monorail/simulation/imu_error_model.hpp"
 #include "monorail/simulation/rfid_model.hpp"
 
@@ -26,6 +27,7 @@ struct SimulationScenario {
   std::optional<navigation::ImuSpecification> imu = navigation::ImuSpecification::paperFibreOptic();
   TagLayoutConfig tags;
   ReaderConfig reader;
+  DriveUnitConfig drive;
 };
 
 /// The survey of a simulated track as `track.csv` holds it: a vertex every metre and one at
@@ -55,11 +57,12 @@ class SimulationSink {
   virtual void imu(const navigation::ImuSample& sample) = 0;
   virtual void truth(const TruthRow& row) = 0;
   virtual void rfid(const navigation::RfidRead& read) = 0;
+  virtual void drive(const navigation::DriveReading& reading) = 0;
 };
 
 /// Runs the scenario (which must be valid) and feeds the sink: track vertices every metre,
 /// tags, then the IMU samples with the truth at t = 0 and at every sample's end, then the
-/// reader's reads in time order.
+/// reader's reads in time order, then the drive's readings (when the scenario has a drive).
 void simulate(const SimulationScenario& scenario, std::uint64_t seed, SimulationSink& sink);
 
 }  // namespace monorail::simulation

@@ -48,6 +48,11 @@ void toDds(const std::string& crane_id, std::uint64_t sequence, const navigation
            monorail_RfidRead& out);
 navigation::Result<navigation::RfidRead> fromDds(const monorail_RfidRead& in);
 
+// DriveState.
+void toDds(const std::string& crane_id, std::uint64_t sequence,
+           const navigation::DriveReading& reading, monorail_DriveState& out);
+navigation::Result<navigation::DriveReading> fromDds(const monorail_DriveState& in);
+
 // RailFix, from what the fusion made of a pass or of a tag event.
 void toDds(const std::string& crane_id, const navigation::FixRecord& fix, monorail_RailFix& out);
 void toDds(const std::string& crane_id, const navigation::RfidEvent& event, monorail_RailFix& out);

@@ -13,6 +13,7 @@ enum class TopicKind {
   kNavState,
   kNavCorrection,
   kRfidRead,
+  kDriveState,
   kRailFix,
   kFusedPose,
   kStopTarget,
@@ -39,6 +40,7 @@ MONORAIL_TOPIC(ImuBatch);
 MONORAIL_TOPIC(NavState);
 MONORAIL_TOPIC(NavCorrection);
 MONORAIL_TOPIC(RfidRead);
+MONORAIL_TOPIC(DriveState);
 MONORAIL_TOPIC(RailFix);
 MONORAIL_TOPIC(FusedPose);
 MONORAIL_TOPIC(StopTarget);
