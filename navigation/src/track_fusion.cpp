@@ -118,9 +118,7 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
   const double acceleration = windowAcceleration_mps2(tangent);
   // The brakes hold the drive unit, however the cab swings below it; without them, standing
   // must be proven from the IMU.
-  const bool braked = odometer_.brakeHolds(
-      state.t_ns - static_cast<std::int64_t>(config_.odometer.delay_s * kNanosecondsPerSecond),
-      config_.still_window_s);
+  const bool braked = odometer_.brakeHolds(driveTime_ns(state.t_ns), config_.still_window_s);
   const bool still =
       (braked || standingStill(speed, alongTrackSigma(kVelocity, tangent), acceleration)) &&
       takeZeroVelocity(state, tangent);
@@ -236,10 +234,13 @@ std::optional<double> TrackFusion::speedAt(std::int64_t t_ns, const EarthNavStat
   return v_n.dot(tangent);
 }
 
+std::int64_t TrackFusion::driveTime_ns(std::int64_t t_ns) const {
+  return t_ns - static_cast<std::int64_t>(config_.odometer.delay_s * kNanosecondsPerSecond);
+}
+
 void TrackFusion::takeDriveUntil(const EarthNavState& state, const TrackProjection& projection,
                                  const Eigen::Vector3d& tangent) {
-  const std::int64_t until_ns =
-      state.t_ns - static_cast<std::int64_t>(config_.odometer.delay_s * kNanosecondsPerSecond);
+  const std::int64_t until_ns = driveTime_ns(state.t_ns);
   auto end = pending_drive_.begin();
   for (; end != pending_drive_.end() && end->t_ns <= until_ns; ++end) {
     if (auto added = odometer_.add(*end); !added) {

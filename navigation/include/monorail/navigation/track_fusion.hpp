@@ -106,6 +106,8 @@ class TrackFusion {
     double dt_s;
   };
   void takeReadsUntil(std::int64_t t_ns);
+  /// The time up to which the drive's readings are taken at an update of t_ns: its delay back.
+  std::int64_t driveTime_ns(std::int64_t t_ns) const;
   /// Takes the drive's readings up to the state's time, and the odometer's speeds they close.
   void takeDriveUntil(const EarthNavState& state, const TrackProjection& projection,
                       const Eigen::Vector3d& tangent);
