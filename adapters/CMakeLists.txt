@@ -39,12 +39,23 @@ add_library(monorail_dds
   src/dds/listener.cpp
   src/dds/entity.cpp
   src/dds/qos.cpp
+  src/dds/security.cpp
   src/dds/waitset.cpp
 )
 # The generated types' source goes into this library once (idlc_generate's target carries it
 # as an interface source, which every consumer would compile again); their header is public.
 target_include_directories(monorail_dds PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(monorail_dds PUBLIC monorail_navigation CycloneDDS::ddsc PRIVATE monorail_idl)
+# DDS Security: Cyclone's builtin plugins (Debian ships them beside libddsc, outside the
+# loader's path, so they are named by their full path), and OpenSSL to check credentials
+# before a participant joins: the same library the plugins use, so a certificate reads alike.
+find_package(OpenSSL 3 REQUIRED)
+find_path(MONORAIL_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+          NO_DEFAULT_PATH REQUIRED)
+target_compile_definitions(monorail_dds PRIVATE
+  MONORAIL_DDS_SECURITY_PLUGIN_DIR="${MONORAIL_DDS_SECURITY_PLUGIN_DIR}")
+target_link_libraries(monorail_dds PRIVATE OpenSSL::Crypto)
 
 # Capture files (MCAP): no DDS here, so the readers of captures (reports, tests) need none.
 find_package(ZLIB REQUIRED)

@@ -3,7 +3,11 @@
      each host and fill in the marked places; nothing here is used by the project's tests,
      which run on loopback only (cyclonedds-loopback.xml).
      Why unicast: mine networks are often routed, segmented rings where multicast is filtered
-     or floods slow links; listing the peers makes discovery work without it. -->
+     or floods slow links; listing the peers makes discovery work without it.
+     DDS Security is not set here but in each crane's file ([security] in
+     /etc/monorail/CRANE.toml) and each tool's --security: a <Security> section here would give
+     every process on the host one identity, and a dispatch console the crane's.
+     docs/security.md has the credentials and the rules. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>

@@ -61,11 +61,13 @@ gtest_discover_tests(capture_codec_tests DISCOVERY_MODE PRE_TEST)
 
 # The DDS wrappers in one process, with a participant on loopback: a domain for each build,
 # since the plain and the sanitized suites may run at once.
-add_executable(dds_adapter_tests adapters/dds_listener_test.cpp)
+add_executable(dds_adapter_tests adapters/dds_listener_test.cpp adapters/dds_security_test.cpp)
 target_link_libraries(dds_adapter_tests PRIVATE monorail_dds GTest::gtest_main)
 # Its participant names the loopback configuration itself: run by hand, it still stays on lo.
+# The credentials' test makes its PKI with deploy/security/make-pki.
 target_compile_definitions(dds_adapter_tests PRIVATE
-  MONORAIL_LOOPBACK_CONFIG="file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  MONORAIL_LOOPBACK_CONFIG="file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml"
+  MONORAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(MONORAIL_SANITIZE)
   target_compile_definitions(dds_adapter_tests PRIVATE MONORAIL_TEST_DOMAIN=25)
 else()
@@ -155,17 +157,24 @@ endif()
 add_test(NAME golden_reprocess
          COMMAND monorail reprocess ${CMAKE_CURRENT_SOURCE_DIR}/golden/demo.mcap --check)
 
-# Garbage on every input, and a late-joining advisor (tests/dds/garbage-test): not paced, so
-# it runs under the sanitizers too, each build on a domain of its own.
-if(MONORAIL_SANITIZE)
-  set(garbage_domain 21)
-else()
-  set(garbage_domain 20)
-endif()
-add_test(NAME dds_garbage_and_late_joiner COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/garbage-test ${garbage_domain})
-set_tests_properties(dds_garbage_and_late_joiner PROPERTIES
-  TIMEOUT 120
-  ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+# A multi-process test that is not paced, so it runs under the sanitizers too: each build on a
+# domain of its own (the plain build's or the sanitized one's), passed as the script's argument.
+function(add_unpaced_bus_test name script plain_domain sanitized_domain)
+  if(MONORAIL_SANITIZE)
+    set(domain ${sanitized_domain})
+  else()
+    set(domain ${plain_domain})
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/${script} ${domain})
+  set_tests_properties(${name} PROPERTIES
+    TIMEOUT 120
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+endfunction()
+# Garbage on every input, and a late-joining advisor (tests/dds/garbage-test).
+add_unpaced_bus_test(dds_garbage_and_late_joiner garbage-test 20 21)
+# DDS Security (tests/dds/security-test): who may join, write and read; bad credentials refused
+# at start; a secure capture replayed into the test domain, the domain after the given one.
+add_unpaced_bus_test(dds_security security-test 40 42)
 
 # Bad service configurations: exit code 2 and a message naming file and key (tests/dds/config-test).
 add_test(NAME dds_services_refuse_bad_configuration COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/config-test)

@@ -187,6 +187,30 @@ navigation::Result<ServiceSettings> readServiceSettings(const Config& config) {
   return settings;
 }
 
+navigation::Result<std::optional<dds::SecurityFiles>> readSecuritySettings(const Config& config) {
+  Section section = config.section("security");
+  const bool enabled = section.flag("enabled", false);
+  // Absolute: Cyclone takes them as file: URIs, read wherever the process runs.
+  const auto file = [&](const std::string& key) {
+    const std::string path = section.text(key, "");
+    return path.empty() ? path : std::filesystem::absolute(config.resolve(path)).string();
+  };
+  dds::SecurityFiles files{file("identity_ca"), file("identity_certificate"),
+                           file("private_key"), file("permissions_ca"),
+                           file("governance"),  file("permissions")};
+  if (auto done = section.finish(); !done) return done.error();
+  if (!enabled) return std::optional<dds::SecurityFiles>();
+  const std::pair<const char*, const std::string*> named[] = {
+      {"identity_ca", &files.identity_ca}, {"identity_certificate", &files.identity_certificate},
+      {"private_key", &files.private_key}, {"permissions_ca", &files.permissions_ca},
+      {"governance", &files.governance},   {"permissions", &files.permissions}};
+  for (const auto& [key, path] : named) {
+    if (path->empty())
+      return navigation::Error{std::string("security.") + key + ": needed when enabled"};
+  }
+  return std::optional<dds::SecurityFiles>(files);
+}
+
 navigation::Result<navigation::TrackNavigatorConfig::Compensation> compensationNamed(
     const std::string& name) {
   if (name == "interpolated") return navigation::TrackNavigatorConfig::Compensation::kInterpolated;

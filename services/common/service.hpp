@@ -57,6 +57,7 @@ class Config {
   /// A path in the file, relative to the file's folder.
   std::string resolve(const std::string& path) const;
   std::string text() const;
+  const std::string& path() const { return path_; }
 
  private:
   std::string path_;
@@ -70,6 +71,11 @@ struct ServiceSettings {
   std::string log_level = "info";
 };
 navigation::Result<ServiceSettings> readServiceSettings(const Config& config);
+
+/// The [security] section: DDS Security's credentials, paths relative to the file
+/// (deploy/security/make-pki writes one per identity). Nothing when the section is absent or
+/// `enabled` is false; every file named when it is true.
+navigation::Result<std::optional<dds::SecurityFiles>> readSecuritySettings(const Config& config);
 
 /// The [navigation] section: the map files, the stand and the navigation's settings.
 struct NavigationSettings {

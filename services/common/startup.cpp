@@ -1,6 +1,11 @@
 #include "startup.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdlib>
+#include <ctime>
 
 #include "monorail/adapters/track_files.hpp"
 
@@ -18,12 +23,32 @@ const char* const kChooseTheBus =
     "name a Cyclone configuration, deploy/cyclonedds-loopback.xml on one machine or "
     "deploy/cyclonedds-mine.xml on the mine network";
 
+// "YYYY-MM-DD HH:MM:SS UTC".
+std::string utcText(std::time_t time) {
+  std::tm tm{};
+  gmtime_r(&time, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return text;
+}
+
+// Weeks ahead: renewing takes a visit to the PKI's machine and a restart of each service.
+void warnOfExpiry(const dds::CredentialCheck& check, std::time_t now) {
+  constexpr std::time_t kWarnAhead = 30 * 24 * 3600;
+  if (check.expires - now > kWarnAhead) return;
+  std::fprintf(stderr, "warning: DDS Security: %s expires at %s, in %lld days: renew it\n",
+               check.expiring.c_str(), utcText(check.expires).c_str(),
+               static_cast<long long>((check.expires - now) / 86400));
+}
+
 }  // namespace
 
 Startup::Startup(std::string name, const std::string& description)
     : name_(std::move(name)), app_(name_ + ": " + description) {
   app_.add_option("--config", config_path_, "configuration file (TOML)")->required();
   app_.add_option("--crane", crane_id_, "crane id, instead of the file's service.crane_id");
+  app_.add_option("--security", security_path_,
+                  "a file whose [security] section replaces the configuration's (an identity)");
 }
 
 bool Startup::start(int argc, char** argv) {
@@ -59,6 +84,13 @@ bool Startup::start(int argc, char** argv) {
                       " characters");
     return false;
   }
+  auto security = loadSecurity(security_path_, &*config_);
+  if (!security) {
+    std::fprintf(stderr, "%s: %s\n", name_.c_str(), security.error().message.c_str());
+    exit_code_ = 2;
+    return false;
+  }
+  security_ = std::move(security).value();
   setUpLogging(name_, settings_.log_level);
   return true;
 }
@@ -73,16 +105,70 @@ void Startup::announce() const {
                config_->text());
 }
 
+navigation::Result<std::optional<Credentials>> loadSecurity(const std::string& security_file,
+                                                            const Config* config) {
+  std::optional<Config> own;
+  if (!security_file.empty()) {
+    auto loaded = Config::load(security_file);
+    if (!loaded) return loaded.error();
+    own = std::move(loaded).value();
+    config = &*own;
+  }
+  if (config == nullptr) return std::optional<Credentials>();
+  auto files = readSecuritySettings(*config);
+  if (!files) return navigation::Error{config->path() + ": " + files.error().message};
+  if (!files.value()) return std::optional<Credentials>();
+  if (auto problem = dds::pluginProblem()) return navigation::Error{*problem};
+  const std::time_t now = std::time(nullptr);
+  const dds::CredentialCheck check = dds::checkCredentials(*files.value(), now);
+  if (check.problem) return navigation::Error{"DDS Security: " + *check.problem};
+  warnOfExpiry(check, now);
+  return std::optional<Credentials>(Credentials{*files.value(), check.expires, check.expiring});
+}
+
+std::optional<dds::SecurityFiles> filesOf(const std::optional<Credentials>& credentials) {
+  if (!credentials) return std::nullopt;
+  return credentials->files;
+}
+
+ExpiryWatch::ExpiryWatch(const std::optional<Credentials>& credentials) {
+  if (!credentials) return;
+  thread_ = std::thread([this, expires = credentials->expires, file = credentials->expiring] {
+    std::unique_lock lock(mutex_);
+    const auto at = std::chrono::system_clock::from_time_t(expires);
+    if (wake_.wait_until(lock, at, [this] { return stopping_; })) return;
+    spdlog::critical(
+        "DDS Security: {} expired at {}: stopping, the participant may no longer "
+        "join (renew it: deploy/security/make-pki DIR --renew NAME)",
+        file, utcText(expires));
+    expired_.store(true);
+    // The process, not this thread: the shutdown's signal thread takes it (ShutdownSignals).
+    ::kill(::getpid(), SIGTERM);
+  });
+}
+
+ExpiryWatch::~ExpiryWatch() {
+  if (!thread_.joinable()) return;
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
 void addBusOptions(CLI::App& app, BusOptions& options) {
   app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-config", options.dds_config,
                  "Cyclone configuration (file: URI or XML); default CYCLONEDDS_URI");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_option("--security", options.security_file,
+                 "a file with a [security] section: the tool's DDS Security identity");
 }
 
 std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::string& name,
-                             const BusOptions& options) {
+                             BusOptions& options) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,6 +179,12 @@ std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::st
                  kChooseTheBus);
     return 2;
   }
+  auto security = loadSecurity(options.security_file, nullptr);
+  if (!security) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), security.error().message.c_str());
+    return 2;
+  }
+  options.security = security.value();
   setUpLogging(name, options.log_level);
   return std::nullopt;
 }

@@ -1,16 +1,58 @@
 #pragma once
 // The start of every service's main: SIGINT and SIGTERM caught before any thread starts, the
-// command line (--config, --crane, and the service's own options), the configuration checked,
-// logging set up, and the run with its DDS errors turned into an exit code. Exit codes: 0
-// stopped cleanly, 1 a DDS failure, 2 bad command line or configuration.
+// command line (--config, --crane, --security, and the service's own options), the
+// configuration and the DDS Security credentials checked, logging set up, and the run with its
+// DDS errors turned into an exit code. Exit codes: 0 stopped cleanly, 1 a DDS failure, 2 bad
+// command line, configuration or credentials (also when they expire while it runs).
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <condition_variable>
 #include <cstdio>
+#include <ctime>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "service.hpp"
 
 namespace monorail::service {
+
+/// A participant's DDS Security credentials, checked, and when the first of them expires.
+struct Credentials {
+  dds::SecurityFiles files;
+  std::time_t expires = 0;
+  std::string expiring;  ///< the file that expires first
+};
+
+/// The credentials of `security_file`'s [security] section, or else of `config`'s (none
+/// without either), checked at the wall clock's now: an error that names the file and the
+/// reason when a key is bad, a file is missing, expired, tampered with or not signed by its
+/// CA. Warns when they expire within 30 days.
+navigation::Result<std::optional<Credentials>> loadSecurity(const std::string& security_file,
+                                                            const Config* config);
+
+/// The files of the credentials, for the participant.
+std::optional<dds::SecurityFiles> filesOf(const std::optional<Credentials>& credentials);
+
+/// Stops the process when its credentials expire, as a SIGTERM would, with a message that
+/// says so: Cyclone would otherwise drop the participant without a word and leave the
+/// process running deaf and mute. A restart then refuses with exit code 2, naming the file.
+class ExpiryWatch {
+ public:
+  explicit ExpiryWatch(const std::optional<Credentials>& credentials);
+  ~ExpiryWatch();
+  ExpiryWatch(const ExpiryWatch&) = delete;
+  ExpiryWatch& operator=(const ExpiryWatch&) = delete;
+  bool expired() const { return expired_.load(); }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::atomic<bool> expired_{false};
+  std::thread thread_;
+};
 
 /// The surveyed track of [navigation].
 navigation::Result<navigation::TrackMap> loadMap(const NavigationSettings& navigation);
@@ -35,12 +77,15 @@ class Startup {
   const ServiceSettings& settings() const { return settings_; }
   dds::ShutdownSignals& signals() { return signals_; }
 
-  /// Runs `body(participant)`; a DDS failure is logged and gives exit code 1.
+  /// Runs `body(participant)`; a DDS failure is logged and gives exit code 1, credentials
+  /// that expire meanwhile exit code 2.
   template <typename Body>
   int run(Body&& body) {
     try {
-      dds::Participant participant(settings_.domain_id, settings_.dds_config);
+      ExpiryWatch expiry(security_);
+      dds::Participant participant(settings_.domain_id, settings_.dds_config, filesOf(security_));
       body(participant);
+      if (expiry.expired()) return 2;
     } catch (const dds::DdsError& e) {
       spdlog::critical("{}", e.what());
       return 1;
@@ -55,8 +100,10 @@ class Startup {
   CLI::App app_;
   std::string config_path_;
   std::string crane_id_;
+  std::string security_path_;
   std::optional<Config> config_;
   ServiceSettings settings_;
+  std::optional<Credentials> security_;
   int exit_code_ = 0;
 };
 
@@ -87,12 +134,14 @@ struct BusOptions {
   int domain = 0;
   std::string dds_config;  ///< file: URI or XML; empty: CYCLONEDDS_URI
   std::string log_level = "info";
+  std::string security_file;            ///< a TOML file with a [security] section; empty: plain DDS
+  std::optional<Credentials> security;  ///< read from it by startTool
 };
 void addBusOptions(CLI::App& app, BusOptions& options);
 
-/// Parses the command line of such a tool and sets up its logging; an exit code when it is to
-/// end at once (help, or a bad option).
+/// Parses the command line of such a tool, takes its credentials and sets up its logging; an
+/// exit code when it is to end at once (help, a bad option, bad credentials).
 std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::string& name,
-                             const BusOptions& options);
+                             BusOptions& options);
 
 }  // namespace monorail::service

@@ -241,7 +241,9 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
     std::fprintf(stderr, "monorail-record: %s\n", attachments.error().message.c_str());
     return 2;
   }
-  dds::Participant participant(options.bus.domain, options.bus.dds_config);
+  service::ExpiryWatch expiry(options.bus.security);
+  dds::Participant participant(options.bus.domain, options.bus.dds_config,
+                               service::filesOf(options.bus.security));
   service::Status status(participant, "monorail-record", "");
   dds::WaitSet waitset(participant);
   std::vector<RecordedTopic> topics;
@@ -303,7 +305,8 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
   if (!finished) status.error(finished.error().message);
   spdlog::info("recorded {} samples into {} file(s), {} bytes; {} lost", status.samples_out,
                capture.files(), capture.bytes(), status.samples_lost + status.wire.samples_lost);
-  return finished ? 0 : 1;
+  if (!finished) return 1;
+  return expiry.expired() ? 2 : 0;
 }
 
 }  // namespace

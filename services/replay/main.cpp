@@ -229,7 +229,9 @@ int replay(const ReplayOptions& options, dds::ShutdownSignals& signals) {
     spdlog::warn("{}: replaying the {} messages of its {} intact chunks ({} damaged, left out)",
                  options.file, summary.messages, summary.chunks, summary.chunks_skipped);
   }
-  dds::Participant participant(options.bus.domain, options.bus.dds_config);
+  service::ExpiryWatch expiry(options.bus.security);
+  dds::Participant participant(options.bus.domain, options.bus.dds_config,
+                               service::filesOf(options.bus.security));
   Replayer replayer(options, recorded.value(), participant);
   if (auto ready = replayer.setUp(); !ready) {
     std::fprintf(stderr, "monorail-replay: %s: %s\n", options.file.c_str(),
@@ -248,7 +250,8 @@ int replay(const ReplayOptions& options, dds::ShutdownSignals& signals) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   spdlog::info("replayed {} samples in {:.3f} s ({} failed)", replayer.sent(), seconds,
                replayer.failed());
-  return replayer.failed() == 0 ? 0 : 1;
+  if (replayer.failed() != 0) return 1;
+  return expiry.expired() ? 2 : 0;
 }
 
 }  // namespace

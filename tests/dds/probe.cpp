@@ -8,13 +8,18 @@
 //                  [--min-in N] [--seconds S]   (noticed: deadlines missed plus liveliness
 //                  lost; in: samples taken)
 //   monorail-probe --config F advisory [--seconds S]
+//   monorail-probe --config F discover [--seconds S]   (the other participants' writers of the
+//                  project's topics it discovers: what a participant without credentials sees)
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 #include <thread>
 
 #include "../../services/common/startup.hpp"
+#include "monorail/adapters/dds/capture_schemas.hpp"
 #include "monorail/adapters/dds/convert.hpp"
 
 namespace {
@@ -119,6 +124,35 @@ bool waitFor(dds::Participant& participant, const std::string& partition, servic
   return found;
 }
 
+/// The project's topics that other participants write, as discovery tells them (the probe
+/// itself writes none in this mode).
+void discover(dds::Participant& participant, double seconds) {
+  dds::Entity reader(dds::check(
+      dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+      "creating a reader of DCPSPublication"));
+  std::set<std::string> topics;
+  std::size_t publications = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    std::array<void*, 16> samples{};
+    std::array<dds_sample_info_t, 16> infos{};
+    const dds_return_t n =
+        dds_take(reader.handle(), samples.data(), infos.data(), samples.size(), samples.size());
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto* endpoint = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      if (infos[i].valid_data && dds::projectTopicNamed(endpoint->topic_name) != nullptr) {
+        topics.insert(endpoint->topic_name);
+        ++publications;
+      }
+    }
+    if (n > 0) dds_return_loan(reader.handle(), samples.data(), n);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::printf("publications=%zu\ntopics=", publications);
+  for (const std::string& topic : topics) std::printf("%s ", topic.c_str());
+  std::printf("\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,10 +165,11 @@ int main(int argc, char** argv) {
   unsigned long long min_noticed = 0;
   unsigned long long min_in = 0;
   CLI::App& app = startup.app();
-  app.add_option("mode", mode, "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory")
+  app.add_option("mode", mode,
+                 "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory, discover")
       ->required()
-      ->check(CLI::IsMember(
-          {"garbage-imu", "garbage-rfid", "garbage-pose", "pose", "status", "advisory"}));
+      ->check(CLI::IsMember({"garbage-imu", "garbage-rfid", "garbage-pose", "pose", "status",
+                             "advisory", "discover"}));
   app.add_option("--service", service_name, "with status: whose");
   app.add_option("--seconds", seconds, "how long to wait")->check(CLI::Range(0.1, 600.0));
   app.add_option("--chainage", chainage_m, "with pose: where");
@@ -151,6 +186,7 @@ int main(int argc, char** argv) {
     if (mode == "garbage-pose") return garbagePose(participant, crane);
     if (mode == "pose")
       return publishAll(participant, crane, std::vector{plainPose(crane, chainage_m)});
+    if (mode == "discover") return discover(participant, seconds);
     if (mode == "status") {
       found = waitFor<monorail_ServiceStatus>(
           participant, "", startup, seconds,

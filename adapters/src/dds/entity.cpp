@@ -20,13 +20,17 @@ void Entity::reset() {
   handle_ = 0;
 }
 
-Participant::Participant(dds_domainid_t domain, const std::string& config_uri) {
+Participant::Participant(dds_domainid_t domain, const std::string& config_uri,
+                         const std::optional<SecurityFiles>& security) {
   if (!config_uri.empty()) {
     domain_ = Entity(check(dds_create_domain(domain, config_uri.c_str()),
                            "creating domain " + std::to_string(domain) + " from " + config_uri));
   }
-  participant_ = Entity(check(dds_create_participant(domain, nullptr, nullptr),
-                              "creating a participant on domain " + std::to_string(domain)));
+  Qos qos;
+  if (security) setSecurityProperties(qos.get(), *security);
+  participant_ = Entity(check(dds_create_participant(domain, qos.get(), nullptr),
+                              std::string("creating a ") + (security ? "secure " : "") +
+                                  "participant on domain " + std::to_string(domain)));
 }
 
 }  // namespace monorail::dds

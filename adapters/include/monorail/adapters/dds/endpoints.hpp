@@ -51,7 +51,8 @@ class Writer {
     const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
     writer_ =
         Entity(check(dds_create_writer(participant.handle(), topic_.handle(), qos.get(), nullptr),
-                     std::string("creating a writer of ") + TopicTraits<T>::kName));
+                     std::string("creating a writer of ") + TopicTraits<T>::kName +
+                         " in partition '" + partition + "'"));
   }
   /// Writes one sample; the error text names the topic.
   std::string write(const T& sample) {
@@ -92,7 +93,8 @@ class Reader {
     const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
     reader_ =
         Entity(check(dds_create_reader(participant.handle(), topic_.handle(), qos.get(), nullptr),
-                     std::string("creating a reader of ") + TopicTraits<T>::kName));
+                     std::string("creating a reader of ") + TopicTraits<T>::kName +
+                         " in partition '" + partition + "'"));
     check(dds_set_status_mask(reader_.handle(), kReaderStatusMask),
           std::string("status mask of the reader of ") + TopicTraits<T>::kName);
   }

@@ -4,9 +4,12 @@
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "security.hpp"
 
 namespace monorail::dds {
 
@@ -63,10 +66,12 @@ class Qos {
 };
 
 /// A domain participant. The domain's configuration comes from `config_uri` when it is not
-/// empty (a file: URI or XML), else from CYCLONEDDS_URI.
+/// empty (a file: URI or XML), else from CYCLONEDDS_URI; with `security`, it joins with
+/// those credentials (checked before: checkCredentials()).
 class Participant {
  public:
-  Participant(dds_domainid_t domain, const std::string& config_uri);
+  Participant(dds_domainid_t domain, const std::string& config_uri,
+              const std::optional<SecurityFiles>& security = std::nullopt);
   dds_entity_t handle() const { return participant_.handle(); }
 
  private:

@@ -1,0 +1,101 @@
+// The credentials' check (adapters/dds/security.hpp) against a PKI made by
+// deploy/security/make-pki, judged at chosen moments so that validity is tested without
+// waiting for it: each bad credential named with its file and the reason.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <string>
+
+#include "monorail/adapters/dds/security.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using monorail::dds::checkCredentials;
+using monorail::dds::SecurityFiles;
+
+// 2030-01-01 00:00:00 UTC to 2031-01-01 00:00:00 UTC: the identities' validity.
+constexpr std::time_t kNotBefore = 1893456000;
+constexpr std::time_t kNotAfter = 1924992000;
+constexpr std::time_t kInside = kNotBefore + 86400;
+
+class Credentials : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("monorail-pki-" + std::to_string(::getpid())));
+    const std::string command = std::string(MONORAIL_SOURCE_DIR) + "/deploy/security/make-pki " +
+                                dir_->string() +
+                                " --cranes crane-1,crane-2 --not-before 20300101000000Z"
+                                " --not-after 20310101000000Z > /dev/null";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  static std::string file(const std::string& name) { return (*dir_ / name).string(); }
+  static SecurityFiles of(const std::string& identity) {
+    return {file("identity_ca.pem"),     file(identity + "/cert.pem"),
+            file(identity + "/key.pem"), file("permissions_ca.pem"),
+            file("governance.p7s"),      file(identity + "/permissions.p7s")};
+  }
+  static std::string problem(const SecurityFiles& files, std::time_t now = kInside) {
+    return checkCredentials(files, now).problem.value_or("");
+  }
+  static fs::path* dir_;
+};
+fs::path* Credentials::dir_ = nullptr;
+
+TEST_F(Credentials, SoundOnesPassAndTellWhenTheFirstExpires) {
+  const auto check = checkCredentials(of("crane-1"), kInside);
+  EXPECT_FALSE(check.problem) << *check.problem;
+  EXPECT_EQ(check.expires, kNotAfter);
+  EXPECT_EQ(check.expiring, file("crane-1/cert.pem"));
+  EXPECT_FALSE(checkCredentials(of("dispatch"), kInside).problem);
+}
+
+TEST_F(Credentials, ACertificateOutsideItsValidityIsRefused) {
+  EXPECT_EQ(problem(of("crane-1"), kNotBefore - 60),
+            file("crane-1/cert.pem") + ": certificate not valid before Jan  1 00:00:00 2030 GMT");
+  EXPECT_EQ(problem(of("crane-1"), kNotAfter + 60),
+            file("crane-1/cert.pem") + ": certificate expired on Jan  1 00:00:00 2031 GMT");
+}
+
+TEST_F(Credentials, AnotherIdentitysKeyOrPermissionsAreRefused) {
+  SecurityFiles files = of("crane-1");
+  files.private_key = file("crane-2/key.pem");
+  EXPECT_EQ(problem(files), file("crane-2/key.pem") + ": not the key of the certificate " +
+                                file("crane-1/cert.pem"));
+  files = of("crane-1");
+  files.permissions = file("crane-2/permissions.p7s");
+  EXPECT_EQ(problem(files), file("crane-2/permissions.p7s") +
+                                ": no grant for the certificate's subject "
+                                "'O=monorail-nav,OU=crane,CN=crane-1'");
+}
+
+TEST_F(Credentials, ACertificateFromAnotherCaIsRefused) {
+  SecurityFiles files = of("crane-1");
+  files.identity_ca = file("permissions_ca.pem");
+  EXPECT_EQ(problem(files), file("crane-1/cert.pem") + ": not issued by the identity CA " +
+                                file("permissions_ca.pem") +
+                                " (unable to get local issuer certificate)");
+}
+
+TEST_F(Credentials, FilesThatAreNotWhatTheyShouldBeAreNamed) {
+  SecurityFiles files = of("crane-1");
+  files.governance = file("governance.xml");
+  EXPECT_EQ(problem(files).rfind(file("governance.xml") + ": not an S/MIME signed document", 0), 0u)
+      << problem(files);
+  files = of("crane-1");
+  files.identity_certificate = file("crane-1/key.pem");
+  EXPECT_EQ(problem(files).rfind(file("crane-1/key.pem") + ": not a PEM certificate", 0), 0u)
+      << problem(files);
+  files = of("crane-1");
+  files.permissions_ca = file("nowhere.pem");
+  EXPECT_EQ(problem(files), file("nowhere.pem") + ": cannot be read: No such file or directory");
+}
+
+}  // namespace
