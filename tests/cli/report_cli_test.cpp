@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
@@ -189,6 +192,34 @@ TEST(ReportCli, TheSameTargetWrittenAgainGoesOnWithItsStop) {
   const auto rows = reportedStops(dir, "stop-1");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0], "| stop-1 | 50.000 | 0.01 | 4.01 | held | -0.020 | +0.020 |");
+}
+
+TEST(ReportCli, ACaptureCutShortIsDrawnAsFarAsItGoesAndSaysWhatIsMissing) {
+  // GIVEN the golden capture cut after 30 % of its bytes: past the first poses and advice,
+  // before the first tag fix (a recorder killed early, a copy cut short)
+  testing::ScratchDirectory dir;
+  {
+    std::ifstream golden(std::string(MONORAIL_SOURCE_DIR) + "/tests/golden/demo.mcap",
+                         std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(golden)), {});
+    ASSERT_GT(bytes.size(), 1000u);
+    std::ofstream(dir.path("cut.mcap"), std::ios::binary) << bytes.substr(0, bytes.size() * 3 / 10);
+  }
+  // WHEN it is reported
+  const ToolRun run = runTool("report " + dir.path("cut.mcap") + " --out-dir " + dir.path("r"));
+  // THEN the report succeeds, draws what the capture has, and names the figure it cannot
+  // draw, leaving no image of it
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  const std::string report = readFile(dir.path("r/report.md"));
+  EXPECT_NE(report.find("the file is NOT complete"), std::string::npos) << report;
+  EXPECT_NE(report.find("- Not drawn, fixes: no tag fix (RailFix accepted or rejected)."),
+            std::string::npos)
+      << report;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("r/crane-1/fixes.png")));
+  for (const char* drawn : {"chainage", "speed", "compensation", "advisory", "stop"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.path("r/crane-1/" + std::string(drawn) + ".png")))
+        << drawn;
+  }
 }
 
 }  // namespace

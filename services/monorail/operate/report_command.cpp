@@ -9,7 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "monorail/adapters/dds/capture_channels.hpp"
@@ -214,25 +217,33 @@ StopOutcome outcomeOf(const CraneSeries& s, const Stop& stop) {
   return outcome;
 }
 
-void writeSeries(const std::filesystem::path& dir, const CraneSeries& s) {
+/// The rows written of each series, by its file's name ("pose").
+using SeriesRows = std::map<std::string, std::size_t>;
+
+SeriesRows writeSeries(const std::filesystem::path& dir, const CraneSeries& s) {
+  SeriesRows rows;
   const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
   std::ofstream pose(dir / "pose.tsv");
   pose << "# t_s\tchainage_m\tsigma_m\tspeed_mps\tsigma_speed_mps\tstatus\ttruth_error_m\t"
           "protection_level_m\n";
   for (const auto& p : s.poses) {
     if (p.status == monorail_POSE_ALIGNING) continue;
+    ++rows["pose"];
     pose << seconds(p.t_ns) << '\t' << p.chainage_m << '\t' << p.sigma_chainage_m << '\t'
          << p.speed_mps << '\t' << p.sigma_speed_mps << '\t' << static_cast<int>(p.status) << '\t'
          << p.chainage_m - truthAt(s, p.t_ns) << '\t' << p.protection_level_m << '\n';
   }
   std::ofstream truth(dir / "truth.tsv");
   truth << "# t_s\tchainage_m\tspeed_mps\n";
-  for (const auto& t : s.truth)
+  for (const auto& t : s.truth) {
+    ++rows["truth"];
     truth << seconds(t.t_ns) << '\t' << t.chainage_m << '\t' << t.speed_mps << '\n';
+  }
   std::ofstream fixes(dir / "fixes.tsv");
   fixes << "# t_s\tinnovation_m\tsigma_innovation_m\tkind\tnis\n";
   for (const auto& f : s.fixes) {
     if (f.kind != monorail_FIX_ACCEPTED && f.kind != monorail_FIX_REJECTED) continue;
+    ++rows["fixes"];
     fixes << seconds(f.t_ns) << '\t' << f.innovation_m << '\t'
           << std::sqrt(f.innovation_variance_m2) << '\t' << static_cast<int>(f.kind) << '\t'
           << f.normalised_innovation_squared << '\n';
@@ -240,6 +251,7 @@ void writeSeries(const std::filesystem::path& dir, const CraneSeries& s) {
   std::ofstream compensation(dir / "compensation.tsv");
   compensation << "# t_s\tconing_rad\tsculling_mps\n";
   for (const auto& c : s.compensation) {
+    ++rows["compensation"];
     compensation << (c[0] - static_cast<double>(s.t0_ns)) * kNs << '\t' << c[1] << '\t' << c[2]
                  << '\n';
   }
@@ -248,49 +260,84 @@ void writeSeries(const std::filesystem::path& dir, const CraneSeries& s) {
   for (const auto& a : s.advisories) {
     // Advice without a target, or for want of poses, says nothing of the distance to go.
     if (a.target_id[0] == '\0' || a.phase == monorail_STOP_NO_POSE) continue;
+    ++rows["advisory"];
     advisory << seconds(a.t_ns) << '\t' << a.distance_to_go_m << '\t' << static_cast<int>(a.phase)
              << '\t' << a.advised_speed_mps << '\t' << a.confidence << '\t'
              << (a.in_tolerance ? 1 : 0) << '\n';
   }
+  return rows;
 }
 
-/// The plots, as one gnuplot script run on the series.
-const char* kPlots = R"GNUPLOT(
+/// What every figure's script starts with.
+const char* kPlotSetup = R"GNUPLOT(
 set terminal pngcairo size 1200,800 font ",11"
 set datafile separator "\t"
 set grid
 set key top left
-set output "chainage.png"
+)GNUPLOT";
+
+/// One figure of the report, drawn by gnuplot from the series (NAME.gp makes NAME.png) when
+/// the series it needs have rows: a capture cut short has no tag fix, or no advice yet.
+struct Figure {
+  const char* name;
+  const char* title;               ///< as the report names it
+  std::vector<const char*> needs;  ///< series that must have rows
+  const char* without;             ///< what the capture lacks when they have none
+  const char* script;
+};
+
+const std::vector<Figure>& figures() {
+  static const std::vector<Figure> all = {
+      {"chainage", "chainage", {"pose"}, "no FusedPose past the alignment", R"GNUPLOT(
 set multiplot layout 2,1 title "Chainage, its 1-sigma and its protection level"
 set ylabel "chainage, m"
 plot "pose.tsv" using 1:2 with lines lw 2 title "fused", "truth.tsv" using 1:2 with lines dt 2 title "truth"
 set xlabel "time, s"; set ylabel "m"; set logscale y
 plot "pose.tsv" using 1:3 with lines lw 2 title "sigma", "pose.tsv" using 1:8 with lines title "protection level", "pose.tsv" using 1:(abs($7)) with lines title "|error against truth|"
-unset logscale y; unset multiplot
-set output "speed.png"; set title "Speed along the rail"; set xlabel "time, s"; set ylabel "m/s"
+unset multiplot
+)GNUPLOT"},
+      {"speed", "speed", {"pose"}, "no FusedPose past the alignment", R"GNUPLOT(
+set title "Speed along the rail"; set xlabel "time, s"; set ylabel "m/s"
 plot "pose.tsv" using 1:4 with lines lw 2 title "fused", "truth.tsv" using 1:3 with lines dt 2 title "truth", \
      "advisory.tsv" using 1:4 with steps title "advised"
-set output "fixes.png"; set title "Tag fix innovations (navigation less fix) with 3-sigma"; set ylabel "m"
+)GNUPLOT"},
+      {"fixes", "fixes", {"fixes"}, "no tag fix (RailFix accepted or rejected)", R"GNUPLOT(
+set title "Tag fix innovations (navigation less fix) with 3-sigma"; set xlabel "time, s"; set ylabel "m"
 plot "fixes.tsv" using 1:(3*$3) with lines lc "grey" title "+3 sigma", "" using 1:(-3*$3) with lines lc "grey" title "-3 sigma", \
      "" using 1:($4==0 ? $2 : 1/0) with points pt 7 ps 1.5 title "accepted", \
      "" using 1:($4==1 ? $2 : 1/0) with points pt 2 ps 2 lw 2 title "rejected"
-set output "compensation.png"; set title "Coning and sculling corrections (paper, two samples)"
+)GNUPLOT"},
+      {"compensation",
+       "coning and sculling",
+       {"compensation"},
+       "no pair of IMU samples",
+       R"GNUPLOT(
+set title "Coning and sculling corrections (paper, two samples)"; set xlabel "time, s"
 set logscale y; set ylabel "rad (coning), m/s (sculling)"
 plot "compensation.tsv" using 1:2 with lines title "|coning|", "" using 1:3 with lines title "|sculling|"
-unset logscale y
-set output "advisory.png"; set title "Advisory phase against distance to go"; set xlabel "distance to go, m"
+)GNUPLOT"},
+      {"advisory",
+       "advisory phases",
+       {"advisory"},
+       "no advice for a target with a pose",
+       R"GNUPLOT(
+set title "Advisory phase against distance to go"; set xlabel "distance to go, m"
 set ytics ("idle" 0, "cruise" 1, "approach" 2, "brake" 3, "creep" 4, "stop" 5, "held" 6, "overshoot" 7, "uncertain" 8, "no pose" 9)
 set logscale x; set ylabel ""
 plot "advisory.tsv" using (abs($2)+0.001):3 with points pt 7 ps 0.6 title "phase"
-unset logscale x; set ytics auto
-set output "stop.png"; set title "The stop: 30 s either side of the advisor's last stop"
+)GNUPLOT"},
+      {"stop", "stop", {"advisory", "pose"}, "no advice for a target with a pose", R"GNUPLOT(
+set title "The stop: 30 s either side of the advisor's last stop"
 set xlabel "time, s"; set ylabel "distance to go, m"; set y2label "error, m"; set y2tics
 set xrange [stop_s-30:stop_s+30]
 plot "advisory.tsv" using 1:2 with lines lw 2 title "distance to go (advisor)", \
      "pose.tsv" using 1:7 axes x1y2 with lines title "fused less truth", \
      "pose.tsv" using 1:(2*$3) axes x1y2 with lines dt 2 title "2 sigma", \
      "pose.tsv" using 1:(-2*$3) axes x1y2 with lines dt 2 lc "grey" notitle
-)GNUPLOT";
+)GNUPLOT"},
+  };
+  return all;
+}
 
 /// When the advisor last went into STOP, HELD or OVERSHOOT for the last stop, s from the
 /// start; the last pose's time without one.
@@ -302,18 +349,46 @@ double stopTime(const CraneSeries& s) {
   return outcome.stopped_ns ? seconds(*outcome.stopped_ns) : last_pose_s;
 }
 
-navigation::Result<navigation::Success> plot(const std::filesystem::path& dir,
-                                             const CraneSeries& series) {
+/// A figure drawn, or why not.
+struct Drawn {
+  const Figure* figure;
+  std::optional<std::string> not_drawn;
+};
+
+/// One figure, when its series have rows; a figure not drawn leaves no image (none of an
+/// earlier report, none half-drawn), and one gnuplot fails on counts as an error (the series
+/// were there).
+Drawn draw(const std::filesystem::path& dir, const Figure& figure, const SeriesRows& rows,
+           double stop_s, bool& failed) {
+  const std::string name = figure.name;
+  std::error_code ignored;
+  std::filesystem::remove(dir / (name + ".png"), ignored);
+  for (const char* series : figure.needs) {
+    const auto found = rows.find(series);
+    if (found == rows.end() || found->second == 0) return {&figure, std::string(figure.without)};
+  }
   {
-    std::ofstream script(dir / "plots.gp");
-    script << "stop_s = " << stopTime(series) << "\n" << kPlots;
+    std::ofstream script(dir / (name + ".gp"));
+    script << kPlotSetup << "stop_s = " << stop_s << "\nset output \"" << name << ".png\"\n"
+           << figure.script;
   }
-  const std::string command = "cd '" + dir.string() + "' && gnuplot plots.gp > gnuplot.log 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    return navigation::Error{"gnuplot failed on " + (dir / "plots.gp").string() +
-                             " (see gnuplot.log)"};
+  const std::string command =
+      "cd '" + dir.string() + "' && gnuplot " + name + ".gp > " + name + ".log 2>&1";
+  if (std::system(command.c_str()) == 0) return {&figure, std::nullopt};
+  std::filesystem::remove(dir / (name + ".png"), ignored);
+  failed = true;
+  std::fprintf(stderr, "monorail report: gnuplot failed on %s (see %s)\n",
+               (dir / (name + ".gp")).c_str(), (dir / (name + ".log")).c_str());
+  return {&figure, "gnuplot failed (" + name + ".log)"};
+}
+
+std::vector<Drawn> plot(const std::filesystem::path& dir, const CraneSeries& series,
+                        const SeriesRows& rows, bool& failed) {
+  std::vector<Drawn> drawn;
+  for (const Figure& figure : figures()) {
+    drawn.push_back(draw(dir, figure, rows, stopTime(series), failed));
   }
-  return navigation::Success{};
+  return drawn;
 }
 
 const char* phaseName(int phase) {
@@ -364,10 +439,37 @@ std::string drivePoses(const std::vector<monorail_FusedPose>& poses) {
   return line + " with the brakes applied " + std::to_string(braked) + ".";
 }
 
-void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s) {
+/// The figures as the report shows them: chainage and stop inline, the others linked, and
+/// each one not drawn with the reason.
+void figureLinks(std::ostream& md, const std::string& crane, const std::vector<Drawn>& drawn,
+                 bool inline_ones) {
+  const auto shown_inline = [](const Figure& f) {
+    return std::string(f.name) == "chainage" || std::string(f.name) == "stop";
+  };
+  const char* separator = "Plots: ";
+  for (const Drawn& d : drawn) {
+    if (d.not_drawn || shown_inline(*d.figure) != inline_ones) continue;
+    if (inline_ones) {
+      md << "![" << d.figure->title << "](" << crane << "/" << d.figure->name << ".png)\n";
+    } else {
+      md << separator << "[" << d.figure->title << "](" << crane << "/" << d.figure->name
+         << ".png)";
+      separator = ", ";
+    }
+  }
+  if (!inline_ones && std::string(separator) == ", ") md << ".\n";
+  for (const Drawn& d : drawn) {
+    if (d.not_drawn && shown_inline(*d.figure) == inline_ones)
+      md << "- Not drawn, " << d.figure->title << ": " << *d.not_drawn << ".\n";
+  }
+  md << "\n";
+}
+
+void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s,
+               const std::vector<Drawn>& drawn) {
   const auto seconds = [&](std::int64_t t_ns) { return static_cast<double>(t_ns - s.t0_ns) * kNs; };
   md << "## " << crane << "\n\n";
-  md << "![chainage](" << crane << "/chainage.png)\n![stop](" << crane << "/stop.png)\n\n";
+  figureLinks(md, crane, drawn, true);
   md << "Messages:";
   for (const auto& [topic, n] : s.messages) md << " " << topic << " " << n << ";";
   md << "\n\n### Stops\n\nEach target as set, with the advice given for it with poses: when the "
@@ -437,9 +539,8 @@ void summarise(std::ostream& md, const std::string& crane, const CraneSeries& s)
        << st.samples_rejected << " | " << st.samples_lost << " | " << st.deadlines_missed << " | "
        << st.last_error << " |\n";
   }
-  md << "\nPlots: [speed](" << crane << "/speed.png), [fixes](" << crane
-     << "/fixes.png), [coning and sculling](" << crane << "/compensation.png), [advisory phases]("
-     << crane << "/advisory.png).\n\n";
+  md << "\n";
+  figureLinks(md, crane, drawn, false);
 }
 
 }  // namespace
@@ -483,12 +584,11 @@ int runReport(const ReportOptions& options) {
   for (const auto& [crane, series] : cranes) {
     const std::filesystem::path dir = out / crane;
     std::filesystem::create_directories(dir, error);
-    writeSeries(dir, series);
-    if (auto plotted = plot(dir, series); !plotted) {
-      std::fprintf(stderr, "monorail report: %s\n", plotted.error().message.c_str());
-      status = kExitBadInput;
-    }
-    summarise(md, crane, series);
+    const SeriesRows rows = writeSeries(dir, series);
+    bool failed = false;
+    const std::vector<Drawn> drawn = plot(dir, series, rows, failed);
+    if (failed) status = kExitBadInput;
+    summarise(md, crane, series, drawn);
   }
   std::printf("report of %zu crane(s) in %s\n", cranes.size(), (out / "report.md").c_str());
   return status;
