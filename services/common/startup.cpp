@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -33,12 +34,13 @@ std::string utcText(std::time_t time) {
 }
 
 // Weeks ahead: renewing takes a visit to the PKI's machine and a restart of each service.
-void warnOfExpiry(const dds::CredentialCheck& check, std::time_t now) {
-  constexpr std::time_t kWarnAhead = 30 * 24 * 3600;
-  if (check.expires - now > kWarnAhead) return;
-  std::fprintf(stderr, "warning: DDS Security: %s expires at %s, in %lld days: renew it\n",
-               check.expiring.c_str(), utcText(check.expires).c_str(),
-               static_cast<long long>((check.expires - now) / 86400));
+constexpr std::time_t kWarnAhead = 30 * 24 * 3600;
+
+void warnOfExpiry(const Credentials& credentials) {
+  const std::time_t left = credentials.expires - std::time(nullptr);
+  spdlog::warn("DDS Security: {} expires at {}, in {} days: renew it (docs/security.md)",
+               credentials.expiring, utcText(credentials.expires),
+               std::max<std::time_t>(left, 0) / 86400);
 }
 
 }  // namespace
@@ -84,7 +86,7 @@ bool Startup::start(int argc, char** argv) {
                       " characters");
     return false;
   }
-  auto security = loadSecurity(security_path_, &*config_);
+  auto security = loadSecurity(security_path_, &*config_, settings_.domain_id);
   if (!security) {
     std::fprintf(stderr, "%s: %s\n", name_.c_str(), security.error().message.c_str());
     exit_code_ = 2;
@@ -106,23 +108,25 @@ void Startup::announce() const {
 }
 
 navigation::Result<std::optional<Credentials>> loadSecurity(const std::string& security_file,
-                                                            const Config* config) {
-  std::optional<Config> own;
+                                                            const Config* config, int domain) {
+  std::optional<Config> identity_file;
   if (!security_file.empty()) {
     auto loaded = Config::load(security_file);
     if (!loaded) return loaded.error();
-    own = std::move(loaded).value();
-    config = &*own;
+    identity_file = std::move(loaded).value();
+    config = &*identity_file;
   }
   if (config == nullptr) return std::optional<Credentials>();
   auto files = readSecuritySettings(*config);
   if (!files) return navigation::Error{config->path() + ": " + files.error().message};
+  // An identity asked for on the command line and not given would join plain, unheard.
+  if (!files.value() && identity_file)
+    return navigation::Error{security_file + ": [security] with enabled = true needed"};
   if (!files.value()) return std::optional<Credentials>();
   if (auto problem = dds::pluginProblem()) return navigation::Error{*problem};
-  const std::time_t now = std::time(nullptr);
-  const dds::CredentialCheck check = dds::checkCredentials(*files.value(), now);
+  const dds::CredentialCheck check =
+      dds::checkCredentials(*files.value(), std::time(nullptr), domain);
   if (check.problem) return navigation::Error{"DDS Security: " + *check.problem};
-  warnOfExpiry(check, now);
   return std::optional<Credentials>(Credentials{*files.value(), check.expires, check.expiring});
 }
 
@@ -133,14 +137,21 @@ std::optional<dds::SecurityFiles> filesOf(const std::optional<Credentials>& cred
 
 ExpiryWatch::ExpiryWatch(const std::optional<Credentials>& credentials) {
   if (!credentials) return;
-  thread_ = std::thread([this, expires = credentials->expires, file = credentials->expiring] {
+  spdlog::info("DDS Security: identity {}, until {} ({})", credentials->files.identity_certificate,
+               utcText(credentials->expires), credentials->expiring);
+  thread_ = std::thread([this, credentials = *credentials] {
     std::unique_lock lock(mutex_);
-    const auto at = std::chrono::system_clock::from_time_t(expires);
-    if (wake_.wait_until(lock, at, [this] { return stopping_; })) return;
+    const auto until = [&](std::time_t t) {
+      return wake_.wait_until(lock, std::chrono::system_clock::from_time_t(t),
+                              [this] { return stopping_; });
+    };
+    if (until(credentials.expires - kWarnAhead)) return;
+    warnOfExpiry(credentials);
+    if (until(credentials.expires)) return;
     spdlog::critical(
-        "DDS Security: {} expired at {}: stopping, the participant may no longer "
-        "join (renew it: deploy/security/make-pki DIR --renew NAME)",
-        file, utcText(expires));
+        "DDS Security: {} expired at {}: stopping, the participant may no longer join "
+        "(docs/security.md, \"Rotation and expiry\")",
+        credentials.expiring, utcText(credentials.expires));
     expired_.store(true);
     // The process, not this thread: the shutdown's signal thread takes it (ShutdownSignals).
     ::kill(::getpid(), SIGTERM);
@@ -179,7 +190,7 @@ std::optional<int> startTool(CLI::App& app, int argc, char** argv, const std::st
                  kChooseTheBus);
     return 2;
   }
-  auto security = loadSecurity(options.security_file, nullptr);
+  auto security = loadSecurity(options.security_file, nullptr, options.domain);
   if (!security) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), security.error().message.c_str());
     return 2;

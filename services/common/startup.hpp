@@ -25,19 +25,21 @@ struct Credentials {
   std::string expiring;  ///< the file that expires first
 };
 
-/// The credentials of `security_file`'s [security] section, or else of `config`'s (none
-/// without either), checked at the wall clock's now: an error that names the file and the
-/// reason when a key is bad, a file is missing, expired, tampered with or not signed by its
-/// CA. Warns when they expire within 30 days.
+/// The credentials of `security_file`'s [security] section (which must turn security on), or
+/// else of `config`'s (none without either), checked at the wall clock's now for `domain`: an
+/// error that names the file and the reason when a key is bad, a file is missing, expired,
+/// tampered with, not signed by its CA, or grants nothing on the domain.
 navigation::Result<std::optional<Credentials>> loadSecurity(const std::string& security_file,
-                                                            const Config* config);
+                                                            const Config* config, int domain);
 
 /// The files of the credentials, for the participant.
 std::optional<dds::SecurityFiles> filesOf(const std::optional<Credentials>& credentials);
 
-/// Stops the process when its credentials expire, as a SIGTERM would, with a message that
-/// says so: Cyclone would otherwise drop the participant without a word and leave the
-/// process running deaf and mute. A restart then refuses with exit code 2, naming the file.
+/// Logs the identity the process joins with; warns 30 days before its credentials expire (at
+/// once when that is past), and stops the process when they expire, as a SIGTERM would, with
+/// a message that says so: Cyclone would otherwise drop the participant without a word and
+/// leave the process running deaf and mute. A restart then refuses with exit code 2, naming
+/// the file.
 class ExpiryWatch {
  public:
   explicit ExpiryWatch(const std::optional<Credentials>& credentials);
@@ -81,15 +83,17 @@ class Startup {
   /// that expire meanwhile exit code 2.
   template <typename Body>
   int run(Body&& body) {
+    ExpiryWatch expiry(security_);
     try {
-      ExpiryWatch expiry(security_);
       dds::Participant participant(settings_.domain_id, settings_.dds_config, filesOf(security_));
       body(participant);
-      if (expiry.expired()) return 2;
     } catch (const dds::DdsError& e) {
       spdlog::critical("{}", e.what());
-      return 1;
+      // Cyclone deletes an expired participant at the moment the watch fires: the entities'
+      // failure then is the expiry's.
+      return expiry.expired() ? 2 : 1;
     }
+    if (expiry.expired()) return 2;
     spdlog::info("stopped");
     return 0;
   }

@@ -1,6 +1,7 @@
 // The credentials' check (adapters/dds/security.hpp) against a PKI made by
-// deploy/security/make-pki, judged at chosen moments so that validity is tested without
-// waiting for it: each bad credential named with its file and the reason.
+// deploy/security/make-pki, its identities valid from a day to three days from now, judged at
+// moments before, inside and after that: validity is tested without waiting for it, and each
+// bad credential is named with its file and the reason.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,19 +18,40 @@ namespace fs = std::filesystem;
 using monorail::dds::checkCredentials;
 using monorail::dds::SecurityFiles;
 
-// 2030-01-01 00:00:00 UTC to 2031-01-01 00:00:00 UTC: the identities' validity.
-constexpr std::time_t kNotBefore = 1893456000;
-constexpr std::time_t kNotAfter = 1924992000;
-constexpr std::time_t kInside = kNotBefore + 86400;
+constexpr std::time_t kDay = 86400;
+constexpr int kDomain = 0;  ///< make-pki's production domain
+
+/// A whole second, as make-pki takes it: YYYYMMDDHHMMSSZ.
+std::string stamp(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y%m%d%H%M%SZ", &tm);
+  return text;
+}
+
+/// The identities' validity, and a moment inside it.
+const std::time_t kNotBefore = std::time(nullptr) / 60 * 60 + kDay;
+const std::time_t kNotAfter = kNotBefore + 2 * kDay;
+const std::time_t kInside = kNotBefore + kDay;
+
+/// How OpenSSL prints a moment: "Jan  1 00:00:00 2030 GMT".
+std::string printed(std::time_t t) {
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%b %e %H:%M:%S %Y GMT", &tm);
+  return text;
+}
 
 class Credentials : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(fs::temp_directory_path() / ("monorail-pki-" + std::to_string(::getpid())));
     const std::string command = std::string(MONORAIL_SOURCE_DIR) + "/deploy/security/make-pki " +
-                                dir_->string() +
-                                " --cranes crane-1,crane-2 --not-before 20300101000000Z"
-                                " --not-after 20310101000000Z > /dev/null";
+                                dir_->string() + " --cranes crane-1,crane-2 --not-before " +
+                                stamp(kNotBefore) + " --not-after " + stamp(kNotAfter) +
+                                " > /dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
   }
   static void TearDownTestSuite() {
@@ -43,25 +65,25 @@ class Credentials : public ::testing::Test {
             file("governance.p7s"),      file(identity + "/permissions.p7s")};
   }
   static std::string problem(const SecurityFiles& files, std::time_t now = kInside) {
-    return checkCredentials(files, now).problem.value_or("");
+    return checkCredentials(files, now, kDomain).problem.value_or("");
   }
   static fs::path* dir_;
 };
 fs::path* Credentials::dir_ = nullptr;
 
 TEST_F(Credentials, SoundOnesPassAndTellWhenTheFirstExpires) {
-  const auto check = checkCredentials(of("crane-1"), kInside);
+  const auto check = checkCredentials(of("crane-1"), kInside, kDomain);
   EXPECT_FALSE(check.problem) << *check.problem;
   EXPECT_EQ(check.expires, kNotAfter);
   EXPECT_EQ(check.expiring, file("crane-1/cert.pem"));
-  EXPECT_FALSE(checkCredentials(of("dispatch"), kInside).problem);
+  EXPECT_FALSE(checkCredentials(of("dispatch"), kInside, kDomain).problem);
 }
 
 TEST_F(Credentials, ACertificateOutsideItsValidityIsRefused) {
   EXPECT_EQ(problem(of("crane-1"), kNotBefore - 60),
-            file("crane-1/cert.pem") + ": certificate not valid before Jan  1 00:00:00 2030 GMT");
-  EXPECT_EQ(problem(of("crane-1"), kNotAfter + 60),
-            file("crane-1/cert.pem") + ": certificate expired on Jan  1 00:00:00 2031 GMT");
+            file("crane-1/cert.pem") + ": certificate not valid before " + printed(kNotBefore));
+  EXPECT_EQ(problem(of("crane-1"), kNotAfter),
+            file("crane-1/cert.pem") + ": certificate expired on " + printed(kNotAfter));
 }
 
 TEST_F(Credentials, AnotherIdentitysKeyOrPermissionsAreRefused) {
@@ -74,6 +96,16 @@ TEST_F(Credentials, AnotherIdentitysKeyOrPermissionsAreRefused) {
   EXPECT_EQ(problem(files), file("crane-2/permissions.p7s") +
                                 ": no grant for the certificate's subject "
                                 "'O=monorail-nav,OU=crane,CN=crane-1'");
+}
+
+TEST_F(Credentials, ADomainTheRulesDoNotCoverIsRefused) {
+  // The governance rules domains 0 and 99; replay may join only the test domain, 99.
+  EXPECT_EQ(checkCredentials(of("crane-1"), kInside, 5).problem.value_or(""),
+            file("governance.p7s") + ": no domain rule for domain 5");
+  EXPECT_EQ(problem(of("replay")), file("replay/permissions.p7s") +
+                                       ": the grant of 'O=monorail-nav,OU=replay,CN=replay' "
+                                       "allows nothing on domain 0");
+  EXPECT_FALSE(checkCredentials(of("replay"), kInside, 99).problem);
 }
 
 TEST_F(Credentials, ACertificateFromAnotherCaIsRefused) {

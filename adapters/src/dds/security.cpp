@@ -10,11 +10,13 @@
 
 #include <array>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 #include <regex>
 #include <set>
+#include <vector>
 
 namespace monorail::dds {
 namespace {
@@ -41,13 +43,32 @@ std::string fault(const std::string& file, const std::string& reason) {
   return file + ": " + reason;
 }
 
-/// OpenSSL's reason for the last failure, and its queue emptied.
+/// OpenSSL's reason for the last failure with its detail ("Verify error: ..."), and its queue
+/// emptied.
 std::string opensslReason() {
-  const unsigned long code = ERR_peek_last_error();
+  const char* data = nullptr;
+  int flags = 0;
+  const unsigned long code = ERR_peek_last_error_data(&data, &flags);
   std::array<char, 256> text{};
   ERR_error_string_n(code, text.data(), text.size());
+  std::string reason = code == 0 ? "no reason given" : text.data();
+  if (data != nullptr && (flags & ERR_TXT_STRING) != 0 && *data != '\0')
+    reason += ": " + std::string(data);
   ERR_clear_error();
-  return code == 0 ? "no reason given" : text.data();
+  return reason;
+}
+
+/// What a memory BIO holds.
+std::string textOf(BIO* bio) {
+  char* data = nullptr;
+  const long size = BIO_get_mem_data(bio, &data);
+  return size > 0 ? std::string(data, static_cast<std::size_t>(size)) : std::string();
+}
+
+Bio memoryBio() {
+  Bio bio(BIO_new(BIO_s_mem()));
+  if (!bio) throw std::bad_alloc();
+  return bio;
 }
 
 Checked<Bio> openFile(const std::string& file) {
@@ -69,17 +90,15 @@ Checked<Certificate> readCertificate(const std::string& file) {
 }
 
 std::string printed(const ASN1_TIME* time) {
-  Bio bio(BIO_new(BIO_s_mem()));
+  Bio bio = memoryBio();
   ASN1_TIME_print(bio.get(), time);
-  char* data = nullptr;
-  const long size = BIO_get_mem_data(bio.get(), &data);
-  return std::string(data, static_cast<std::size_t>(size));
+  return textOf(bio.get());
 }
 
-/// Seconds since the epoch; ASN1 times are UTC.
-std::time_t epochSeconds(const ASN1_TIME* time) {
+/// Seconds since the epoch of an ASN1 time (UTC), or nothing when it does not read.
+std::optional<std::time_t> epochSeconds(const ASN1_TIME* time) {
   std::tm tm{};
-  ASN1_TIME_to_tm(time, &tm);
+  if (ASN1_TIME_to_tm(time, &tm) != 1) return std::nullopt;
   return timegm(&tm);
 }
 
@@ -91,20 +110,24 @@ void noteExpiry(CredentialCheck& check, std::time_t expires, const std::string& 
   }
 }
 
+/// A certificate outside its validity; on success its end noted.
 std::optional<std::string> validityProblem(const std::string& file, const X509* certificate,
-                                           std::time_t now) {
+                                           std::time_t now, CredentialCheck& check) {
   const ASN1_TIME* not_before = X509_get0_notBefore(certificate);
   const ASN1_TIME* not_after = X509_get0_notAfter(certificate);
-  if (X509_cmp_time(not_before, &now) > 0)
-    return fault(file, "certificate not valid before " + printed(not_before));
-  if (X509_cmp_time(not_after, &now) < 0)
-    return fault(file, "certificate expired on " + printed(not_after));
+  const auto from = epochSeconds(not_before);
+  const auto until = epochSeconds(not_after);
+  if (!from || !until) return fault(file, "certificate validity does not read");
+  if (now < *from) return fault(file, "certificate not valid before " + printed(not_before));
+  if (now >= *until) return fault(file, "certificate expired on " + printed(not_after));
+  noteExpiry(check, *until, file);
   return std::nullopt;
 }
 
 Store storeOf(const X509* ca, std::time_t now) {
   Store store(X509_STORE_new());
-  X509_STORE_add_cert(store.get(), const_cast<X509*>(ca));
+  if (!store || X509_STORE_add_cert(store.get(), const_cast<X509*>(ca)) != 1)
+    throw std::bad_alloc();
   X509_VERIFY_PARAM_set_time(X509_STORE_get0_param(store.get()), now);
   return store;
 }
@@ -114,12 +137,16 @@ std::optional<std::string> issuerProblem(const std::string& file, X509* certific
                                          std::time_t now) {
   Store store = storeOf(ca, now);
   StoreContext context(X509_STORE_CTX_new());
-  X509_STORE_CTX_init(context.get(), store.get(), certificate, nullptr);
+  if (!context || X509_STORE_CTX_init(context.get(), store.get(), certificate, nullptr) != 1)
+    throw std::bad_alloc();
   if (X509_verify_cert(context.get()) == 1) return std::nullopt;
   const int error = X509_STORE_CTX_get_error(context.get());
   ERR_clear_error();
-  return fault(file, std::string("not issued by the identity CA ") + ca_file + " (" +
-                         X509_verify_cert_error_string(error) + ")");
+  const std::string detail = X509_verify_cert_error_string(error);
+  if (error == X509_V_ERR_CERT_SIGNATURE_FAILURE)
+    return fault(file, "its signature does not verify against the identity CA " + ca_file +
+                           ": changed after it was issued (" + detail + ")");
+  return fault(file, "not issued by the identity CA " + ca_file + " (" + detail + ")");
 }
 
 std::optional<std::string> keyProblem(const std::string& file, X509* certificate,
@@ -141,7 +168,8 @@ std::optional<std::string> keyProblem(const std::string& file, X509* certificate
 
 /// Why a signed document does not verify, from OpenSSL's reason.
 std::string signatureReason(const std::string& ca_file) {
-  const int reason = ERR_GET_REASON(ERR_peek_last_error());
+  const unsigned long code = ERR_peek_last_error();
+  const int reason = ERR_GET_LIB(code) == ERR_LIB_PKCS7 ? ERR_GET_REASON(code) : 0;
   const std::string detail = opensslReason();
   if (reason == PKCS7_R_CERTIFICATE_VERIFY_ERROR)
     return "not signed by the permissions CA " + ca_file + " (" + detail + ")";
@@ -163,22 +191,19 @@ Checked<std::string> verifiedContent(const std::string& file, const std::string&
   if (!document)
     return {"", fault(file, "not an S/MIME signed document (" + opensslReason() + ")")};
   Store store = storeOf(ca, now);
-  Bio out(BIO_new(BIO_s_mem()));
+  Bio out = memoryBio();
   if (PKCS7_verify(document.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1) {
     return {"", fault(file, signatureReason(ca_file))};
   }
-  char* data = nullptr;
-  const long size = BIO_get_mem_data(out.get(), &data);
-  return {std::string(data, static_cast<std::size_t>(size)), std::nullopt};
+  return {textOf(out.get()), std::nullopt};
 }
 
-/// A distinguished name as its set of "attribute=value", the way Cyclone compares them
-/// (the order does not count).
+/// The attributes of a distinguished name, "attribute=value" each, as Cyclone splits them.
 std::set<std::string> nameParts(const std::string& name) {
   std::set<std::string> parts;
   std::size_t start = 0;
   while (start <= name.size()) {
-    std::size_t end = name.find_first_of(",/", start);
+    std::size_t end = name.find_first_of(",/|", start);
     if (end == std::string::npos) end = name.size();
     std::string part = name.substr(start, end - start);
     part.erase(0, part.find_first_not_of(' '));
@@ -189,12 +214,20 @@ std::set<std::string> nameParts(const std::string& name) {
   return parts;
 }
 
+/// Cyclone's match of a grant to an identity: every attribute of the certificate's subject is
+/// in the grant's, with the same value.
+bool grantsSubject(const std::string& grant_subject, const std::string& certificate_subject) {
+  const std::set<std::string> granted = nameParts(grant_subject);
+  for (const std::string& part : nameParts(certificate_subject)) {
+    if (granted.count(part) == 0) return false;
+  }
+  return true;
+}
+
 std::string subjectOf(const X509* certificate) {
-  Bio bio(BIO_new(BIO_s_mem()));
+  Bio bio = memoryBio();
   X509_NAME_print_ex(bio.get(), X509_get_subject_name(certificate), 0, XN_FLAG_RFC2253);
-  char* data = nullptr;
-  const long size = BIO_get_mem_data(bio.get(), &data);
-  return std::string(data, static_cast<std::size_t>(size));
+  return textOf(bio.get());
 }
 
 std::string elementText(const std::string& xml, const std::string& element) {
@@ -203,7 +236,32 @@ std::string elementText(const std::string& xml, const std::string& element) {
   return std::regex_search(xml, match, pattern) ? match[1].str() : std::string();
 }
 
-/// "YYYY-MM-DDTHH:MM:SS" (UTC) as seconds since the epoch, or nothing.
+/// Every `<element>...</element>` of the text, in order (no nesting of the same element).
+std::vector<std::string> elements(const std::string& xml, const std::string& element) {
+  std::vector<std::string> found;
+  const std::string open = "<" + element;
+  const std::string close = "</" + element + ">";
+  for (std::size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at)) {
+    const std::size_t body = xml.find('>', at);
+    const std::size_t end = xml.find(close, at);
+    if (body == std::string::npos || end == std::string::npos) break;
+    found.push_back(xml.substr(body + 1, end - body - 1));
+    at = end + close.size();
+  }
+  return found;
+}
+
+/// The document without its comments: a grant commented out grants nothing.
+std::string withoutComments(std::string xml) {
+  for (std::size_t at = xml.find("<!--"); at != std::string::npos; at = xml.find("<!--", at)) {
+    const std::size_t end = xml.find("-->", at);
+    xml.erase(at, end == std::string::npos ? std::string::npos : end + 3 - at);
+  }
+  return xml;
+}
+
+/// "YYYY-MM-DDTHH:MM:SS" with an optional "Z" or "+hh:mm" / "-hh:mm" (UTC without one), as
+/// seconds since the epoch, or nothing.
 std::optional<std::time_t> documentTime(const std::string& text) {
   std::tm tm{};
   if (text.size() < 19 ||
@@ -213,77 +271,106 @@ std::optional<std::time_t> documentTime(const std::string& text) {
   }
   tm.tm_year -= 1900;
   tm.tm_mon -= 1;
-  return timegm(&tm);
+  std::time_t seconds = timegm(&tm);
+  const std::string zone = text.substr(19);
+  int hours = 0, minutes = 0;
+  if ((zone.size() == 6 && (zone[0] == '+' || zone[0] == '-')) &&
+      std::sscanf(zone.c_str() + 1, "%2d:%2d", &hours, &minutes) == 2) {
+    const std::time_t offset = hours * 3600 + minutes * 60;
+    seconds += zone[0] == '+' ? -offset : offset;
+  } else if (!zone.empty() && zone != "Z") {
+    return std::nullopt;
+  }
+  return seconds;
 }
 
+/// Whether a `<domains>` element names the domain (`<id>` or `<id_range>`).
+bool coversDomain(const std::string& domains, int domain) {
+  for (const std::string& id : elements(domains, "id")) {
+    if (std::atoi(id.c_str()) == domain) return true;
+  }
+  for (const std::string& range : elements(domains, "id_range")) {
+    const std::string min = elementText(range, "min");
+    const std::string max = elementText(range, "max");
+    if ((min.empty() || domain >= std::atoi(min.c_str())) &&
+        (max.empty() || domain <= std::atoi(max.c_str()))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::optional<std::string> governanceProblem(const std::string& file, const std::string& xml,
+                                             int domain) {
+  for (const std::string& rule : elements(withoutComments(xml), "domain_rule")) {
+    for (const std::string& domains : elements(rule, "domains")) {
+      if (coversDomain(domains, domain)) return std::nullopt;
+    }
+  }
+  return fault(file, "no domain rule for domain " + std::to_string(domain));
+}
+
+/// The grant of the certificate's subject: in its validity, allowing something on the domain;
+/// on success its end noted.
 std::optional<std::string> grantProblem(const std::string& file, const std::string& permissions,
-                                        const X509* certificate, std::time_t now,
+                                        const X509* certificate, std::time_t now, int domain,
                                         CredentialCheck& check) {
   const std::string subject = subjectOf(certificate);
-  const std::regex grant_pattern("<grant[^>]*>([\\s\\S]*?)</grant>");
-  for (auto it = std::sregex_iterator(permissions.begin(), permissions.end(), grant_pattern);
-       it != std::sregex_iterator(); ++it) {
-    const std::string grant = (*it)[1].str();
-    if (nameParts(elementText(grant, "subject_name")) != nameParts(subject)) continue;
+  for (const std::string& grant : elements(withoutComments(permissions), "grant")) {
+    if (!grantsSubject(elementText(grant, "subject_name"), subject)) continue;
     const auto not_before = documentTime(elementText(grant, "not_before"));
     const auto not_after = documentTime(elementText(grant, "not_after"));
     if (!not_before || !not_after)
       return fault(file, "the grant of '" + subject + "' has no validity YYYY-MM-DDTHH:MM:SS");
-    if (now < *not_before)
+    if (now <= *not_before)
       return fault(file, "permissions not valid before " + elementText(grant, "not_before"));
-    if (now > *not_after)
+    if (now >= *not_after)
       return fault(file, "permissions expired on " + elementText(grant, "not_after"));
+    bool allowed = false;
+    for (const std::string& rule : elements(grant, "allow_rule")) {
+      for (const std::string& domains : elements(rule, "domains")) {
+        allowed = allowed || coversDomain(domains, domain);
+      }
+    }
+    if (!allowed)
+      return fault(file, "the grant of '" + subject + "' allows nothing on domain " +
+                             std::to_string(domain));
     noteExpiry(check, *not_after, file);
     return std::nullopt;
   }
   return fault(file, "no grant for the certificate's subject '" + subject + "'");
 }
 
-}  // namespace
-
-namespace {
-
-std::optional<std::string> problemOf(const SecurityFiles& files, std::time_t now,
+std::optional<std::string> problemOf(const SecurityFiles& files, std::time_t now, int domain,
                                      CredentialCheck& check) {
   auto identity_ca = readCertificate(files.identity_ca);
   if (identity_ca.problem) return identity_ca.problem;
-  if (auto problem = validityProblem(files.identity_ca, identity_ca.value.get(), now))
+  if (auto problem = validityProblem(files.identity_ca, identity_ca.value.get(), now, check))
     return problem;
   auto certificate = readCertificate(files.identity_certificate);
   if (certificate.problem) return certificate.problem;
-  X509* own = certificate.value.get();
-  if (auto problem = validityProblem(files.identity_certificate, own, now)) return problem;
-  if (auto problem = issuerProblem(files.identity_certificate, own, files.identity_ca,
+  X509* identity = certificate.value.get();
+  if (auto problem = validityProblem(files.identity_certificate, identity, now, check))
+    return problem;
+  if (auto problem = issuerProblem(files.identity_certificate, identity, files.identity_ca,
                                    identity_ca.value.get(), now)) {
     return problem;
   }
-  if (auto problem = keyProblem(files.private_key, own, files.identity_certificate)) return problem;
+  if (auto problem = keyProblem(files.private_key, identity, files.identity_certificate))
+    return problem;
   auto permissions_ca = readCertificate(files.permissions_ca);
   if (permissions_ca.problem) return permissions_ca.problem;
-  if (auto problem = validityProblem(files.permissions_ca, permissions_ca.value.get(), now))
+  if (auto problem = validityProblem(files.permissions_ca, permissions_ca.value.get(), now, check))
     return problem;
   auto governance =
       verifiedContent(files.governance, files.permissions_ca, permissions_ca.value.get(), now);
   if (governance.problem) return governance.problem;
+  if (auto problem = governanceProblem(files.governance, governance.value, domain)) return problem;
   auto permissions =
       verifiedContent(files.permissions, files.permissions_ca, permissions_ca.value.get(), now);
   if (permissions.problem) return permissions.problem;
-  noteExpiry(check, epochSeconds(X509_get0_notAfter(identity_ca.value.get())), files.identity_ca);
-  noteExpiry(check, epochSeconds(X509_get0_notAfter(own)), files.identity_certificate);
-  noteExpiry(check, epochSeconds(X509_get0_notAfter(permissions_ca.value.get())),
-             files.permissions_ca);
-  return grantProblem(files.permissions, permissions.value, own, now, check);
+  return grantProblem(files.permissions, permissions.value, identity, now, domain, check);
 }
-
-}  // namespace
-
-CredentialCheck checkCredentials(const SecurityFiles& files, std::time_t now) {
-  CredentialCheck check;
-  check.problem = problemOf(files, now, check);
-  return check;
-}
-
-namespace {
 
 const char* const kPluginDir = MONORAIL_DDS_SECURITY_PLUGIN_DIR;
 
@@ -303,6 +390,12 @@ std::string pluginPath(const Plugin& plugin) {
 }
 
 }  // namespace
+
+CredentialCheck checkCredentials(const SecurityFiles& files, std::time_t now, int domain) {
+  CredentialCheck check;
+  check.problem = problemOf(files, now, domain, check);
+  return check;
+}
 
 std::optional<std::string> pluginProblem() {
   for (const Plugin& plugin : kPlugins) {

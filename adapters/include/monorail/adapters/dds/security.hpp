@@ -29,12 +29,13 @@ struct CredentialCheck {
   std::string expiring;                ///< ... and which file that is
 };
 
-/// The credentials checked at `now` (the wall clock: certificates are valid in it): every
-/// file reads and parses, the certificate is in its validity and issued by the identity CA,
-/// the key is the certificate's and its owner's only, both documents verify against the
-/// permissions CA (signed by it, not edited since), and the permissions grant the
-/// certificate's subject and are in their validity.
-CredentialCheck checkCredentials(const SecurityFiles& files, std::time_t now);
+/// The credentials checked for joining `domain` at `now` (the wall clock: certificates are
+/// valid in it), as Cyclone 0.10's plugins will: every file reads and parses, the CAs and
+/// the certificate are in their validity, the certificate is issued by the identity CA, the
+/// key is the certificate's and its owner's only, both documents verify against the
+/// permissions CA (signed by it, not edited since), the governance has a rule for the domain,
+/// and the permissions grant the certificate's subject something on it, in their validity.
+CredentialCheck checkCredentials(const SecurityFiles& files, std::time_t now, int domain);
 
 /// The participant QoS properties that turn on Cyclone's builtin security plugins with
 /// these credentials.
