@@ -21,28 +21,27 @@ using monorail::dds::SecurityFiles;
 constexpr std::time_t kDay = 86400;
 constexpr int kDomain = 0;  ///< make-pki's production domain
 
-/// A whole second, as make-pki takes it: YYYYMMDDHHMMSSZ.
-std::string stamp(std::time_t t) {
+/// A moment in UTC, in strftime's `format`.
+std::string utc(std::time_t t, const char* format) {
   std::tm tm{};
   gmtime_r(&t, &tm);
   char text[32];
-  std::strftime(text, sizeof text, "%Y%m%d%H%M%SZ", &tm);
+  std::strftime(text, sizeof text, format, &tm);
   return text;
+}
+/// As make-pki takes it: YYYYMMDDHHMMSSZ.
+std::string stamp(std::time_t t) {
+  return utc(t, "%Y%m%d%H%M%SZ");
+}
+/// As OpenSSL prints it: "Jan  1 00:00:00 2030 GMT".
+std::string printed(std::time_t t) {
+  return utc(t, "%b %e %H:%M:%S %Y GMT");
 }
 
 /// The identities' validity, and a moment inside it.
 const std::time_t kNotBefore = std::time(nullptr) / 60 * 60 + kDay;
 const std::time_t kNotAfter = kNotBefore + 2 * kDay;
 const std::time_t kInside = kNotBefore + kDay;
-
-/// How OpenSSL prints a moment: "Jan  1 00:00:00 2030 GMT".
-std::string printed(std::time_t t) {
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, "%b %e %H:%M:%S %Y GMT", &tm);
-  return text;
-}
 
 class Credentials : public ::testing::Test {
  protected:
