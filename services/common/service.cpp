@@ -253,10 +253,12 @@ navigation::Result<NavigationSettings> readNavigationSettings(const Config& conf
   return settings;
 }
 
-Status::Status(const dds::Participant& participant, std::string service, std::string crane_id)
-    : writer_(participant, ""),  // fleet-wide: every status in one partition
-      service_(std::move(service)),
-      crane_id_(std::move(crane_id)) {}
+Status::Status(const dds::Participant& participant, std::string service, std::string crane_id,
+               Heartbeat heartbeat)
+    : service_(std::move(service)), crane_id_(std::move(crane_id)) {
+  // Fleet-wide: every status in one partition.
+  if (heartbeat == Heartbeat::kPublished) writer_.emplace(participant, "");
+}
 
 void Status::setState(monorail_ServiceState state) {
   if (state == state_) return;
@@ -273,6 +275,7 @@ void Status::beat() {
 
 void Status::publish() {
   last_beat_ = std::chrono::steady_clock::now();
+  if (!writer_) return;
   monorail_ServiceStatus sample{};
   static_cast<void>(dds::copyKey(sample.service, sizeof sample.service, service_, "service"));
   if (!crane_id_.empty()) {
@@ -290,7 +293,7 @@ void Status::publish() {
   sample.liveliness_lost = wire.liveliness_lost;
   const std::string error = lastError().substr(0, sizeof sample.last_error - 1);
   std::copy(error.begin(), error.end(), sample.last_error);
-  if (const std::string failed = writer_.write(sample); !failed.empty()) {
+  if (const std::string failed = writer_->write(sample); !failed.empty()) {
     spdlog::error("{}", failed);
   }
 }

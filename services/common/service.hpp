@@ -93,7 +93,10 @@ navigation::Result<navigation::TrackNavigatorConfig::Compensation> compensationN
 /// Counters and state reported on ServiceStatus.
 class Status : public nodes::Report {
  public:
-  Status(const dds::Participant& participant, std::string service, std::string crane_id);
+  /// Whether the heartbeat is published: a secure recorder's permissions let it write nothing.
+  enum class Heartbeat { kPublished, kCountedOnly };
+  Status(const dds::Participant& participant, std::string service, std::string crane_id,
+         Heartbeat heartbeat = Heartbeat::kPublished);
   std::uint64_t bytes_out = 0;  ///< monorail-record: bytes written to the capture
   dds::StatusCounts wire;       ///< the readers' statuses, summed
   /// Writes one sample and counts it, or logs the failure as the last error.
@@ -109,7 +112,7 @@ class Status : public nodes::Report {
 
  private:
   void publish();
-  dds::Writer<monorail_ServiceStatus> writer_;
+  std::optional<dds::Writer<monorail_ServiceStatus>> writer_;
   std::string service_;
   std::string crane_id_;
   monorail_ServiceState state_ = monorail_SERVICE_STARTING;

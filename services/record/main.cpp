@@ -5,7 +5,8 @@
 // Log time is the wall clock at reception; publish time the sample's source timestamp. A chunk
 // is closed, and synced to the disk, every half second (--chunk-seconds): a crash or a power
 // loss loses at most the last second.
-// Reports on ServiceStatus (monorail-record, fleet-wide): samples in and out, bytes, losses.
+// Reports on ServiceStatus (monorail-record, fleet-wide): samples in and out, bytes, losses;
+// not with DDS Security, where the recorder writes nothing.
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -244,7 +245,10 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
   service::ExpiryWatch expiry(options.bus.security);
   dds::Participant participant(options.bus.domain, options.bus.dds_config,
                                service::filesOf(options.bus.security));
-  service::Status status(participant, "monorail-record", "");
+  // Secure, the recorder's permissions let it write nothing: its health is its log and exit.
+  service::Status status(participant, "monorail-record", "",
+                         options.bus.security ? service::Status::Heartbeat::kCountedOnly
+                                              : service::Status::Heartbeat::kPublished);
   dds::WaitSet waitset(participant);
   std::vector<RecordedTopic> topics;
   for (const dds::TopicInfo& info : selected.value()) {
