@@ -20,10 +20,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 option(MONORAIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MONORAIL_BUILD_TESTS "Build the tests" ON)
 option(MONORAIL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(MONORAIL_FUZZ "Build the fuzz targets for libFuzzer (clang), with ASan and UBSan" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(MONORAIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MONORAIL_FUZZ)
+  # Coverage for libFuzzer in every library; the fuzzer's own main only in the targets.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -180,3 +180,24 @@ add_unpaced_bus_test(dds_security security-test 40 42)
 add_test(NAME dds_services_refuse_bad_configuration COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/config-test)
 set_tests_properties(dds_services_refuse_bad_configuration PROPERTIES
   TIMEOUT 60 ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin")
+
+# Fuzz targets of the decoders of outside input (tests/fuzz/): with MONORAIL_FUZZ, libFuzzer's
+# binaries that tests/fuzz/run drives; in the suite, each target given its corpus once.
+set(fuzz_targets csv_readers track_files crane_config scenario_files mcap_reader cdr_decoders)
+set(fuzz_csv_readers_libraries monorail_adapters)
+set(fuzz_track_files_libraries monorail_adapters)
+set(fuzz_crane_config_libraries monorail_service)
+set(fuzz_scenario_files_libraries monorail_simulation_files)
+set(fuzz_mcap_reader_libraries monorail_mcap)
+set(fuzz_cdr_decoders_libraries monorail_dds)
+foreach(target ${fuzz_targets})
+  if(MONORAIL_FUZZ)
+    add_executable(fuzz_${target} fuzz/${target}.cpp)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${target} fuzz/${target}.cpp fuzz/replay_inputs.cpp)
+    add_test(NAME fuzz_corpus_${target}
+             COMMAND fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+  endif()
+  target_link_libraries(fuzz_${target} PRIVATE ${fuzz_${target}_libraries})
+endforeach()

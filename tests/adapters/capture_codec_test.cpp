@@ -123,6 +123,74 @@ TEST(CdrCodec, TruncatedOrGarbageBytesAreErrorsNamingTheType) {
   }
 }
 
+// XCDR2 big endian, as another vendor's writer may send it: 8-byte values aligned to 4.
+class Xcdr2BigEndian {
+ public:
+  Xcdr2BigEndian() : bytes_{0x00, 0x06, 0x00, 0x00} {}
+  Xcdr2BigEndian& string(const char* text) {
+    const auto length = static_cast<std::uint32_t>(std::strlen(text) + 1);
+    unsigned32(length);
+    bytes_.insert(bytes_.end(), text, text + length);
+    return *this;
+  }
+  Xcdr2BigEndian& unsigned32(std::uint32_t value) { return bigEndian(value, 4); }
+  Xcdr2BigEndian& unsigned64(std::uint64_t value) { return bigEndian(value, 8); }
+  Xcdr2BigEndian& real(double value) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    return unsigned64(bits);
+  }
+  std::vector<std::uint8_t> cutTo(std::size_t body_bytes) const {
+    return {bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(4 + body_bytes)};
+  }
+  std::size_t bodySize() const { return bytes_.size() - 4; }
+
+ private:
+  Xcdr2BigEndian& bigEndian(std::uint64_t value, int width) {
+    while (bodySize() % 4 != 0) bytes_.push_back(0);
+    for (int shift = 8 * (width - 1); shift >= 0; shift -= 8) {
+      bytes_.push_back(static_cast<std::uint8_t>(value >> shift));
+    }
+    return *this;
+  }
+  std::vector<std::uint8_t> bytes_;
+};
+
+TEST(CdrCodec, Xcdr2BigEndianSamplesDecodeAndOnesCutInsideADoubleAreRefused) {
+  Xcdr2BigEndian truth;
+  truth.string("crane-1").unsigned64(5'000'000'000).real(120.25).real(1.5);
+  auto whole = decode<monorail_CraneTruth>(truth.cutTo(truth.bodySize()));
+  ASSERT_TRUE(whole) << whole.error().message;
+  EXPECT_STREQ(whole.value()->crane_id, "crane-1");
+  EXPECT_EQ(whole.value()->chainage_m, 120.25);
+  EXPECT_EQ(whole.value()->speed_mps, 1.5);
+  // Cyclone 0.10.2 checks 4 of the last double's 8 bytes: half of it passes its check.
+  auto cut = decode<monorail_CraneTruth>(truth.cutTo(truth.bodySize() - 4));
+  ASSERT_FALSE(cut);
+  EXPECT_NE(cut.error().message.find("end inside an 8-byte value"), std::string::npos)
+      << cut.error().message;
+
+  Xcdr2BigEndian correction;
+  correction.string("crane-1").unsigned64(3).unsigned64(41).unsigned64(5'000'000'000);
+  for (int i = 0; i < 16; ++i) correction.real(0.5 * i);
+  ASSERT_TRUE(decode<monorail_NavCorrection>(correction.cutTo(correction.bodySize())));
+  // accel_bias_mps2[3] with 12 of its 24 bytes: room for three 4-byte values is what is checked.
+  EXPECT_FALSE(decode<monorail_NavCorrection>(correction.cutTo(correction.bodySize() - 12)));
+
+  // alignment_covariance, 225 doubles, with half its bytes: the overrun is 900 bytes.
+  Xcdr2BigEndian state;
+  state.string("crane-1").unsigned64(3).unsigned64(41).unsigned64(5'000'000'000).unsigned64(0);
+  state.unsigned32(monorail_NAV_ALIGNED);
+  for (int i = 0; i < 20; ++i) state.real(0.25 * i);
+  state.unsigned64(10'000'000).unsigned32(225);
+  for (int i = 0; i < 225; ++i) state.real(1e-6 * i);
+  auto aligned = decode<monorail_NavState>(state.cutTo(state.bodySize()));
+  ASSERT_TRUE(aligned) << aligned.error().message;
+  EXPECT_EQ(aligned.value()->alignment_covariance._length, 225u);
+  EXPECT_EQ(aligned.value()->alignment_covariance._buffer[224], 1e-6 * 224);
+  EXPECT_FALSE(decode<monorail_NavState>(state.cutTo(state.bodySize() - 225 * 4)));
+}
+
 TEST(RecordedQos, TheTopicsQosRoundTripsThroughMetadata) {
   for (const TopicInfo& topic : projectTopics()) {
     Qos qos = endpointQos(topic.kind, "crane-3");

@@ -6,6 +6,7 @@
 #include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsrt/endian.h>
 
+#include <algorithm>
 #include <cstring>
 
 namespace monorail::dds {
@@ -13,6 +14,19 @@ namespace monorail::dds {
 namespace {
 constexpr std::uint32_t kXcdr1 = 1;
 constexpr std::uint32_t kXcdr2 = 2;
+
+// Cyclone 0.10.2 normalises an XCDR2 8-byte value (aligned to 4 there) after checking room for
+// 4 bytes only, then swaps or passes all 8: a cut sample has it write and read past its end, up
+// to 4 bytes for each 8-byte value (fixed upstream in 11.0.0, commit 9dd9e75, "Fix in cdrstream
+// check_align for XCDR2"). Since room for n such values is checked as 4 n bytes, the overrun
+// stays within as many bytes again as the body has; the few 1-byte values after it read one
+// byte each. In this buffer it harms nothing, and the offset past the body refuses the sample.
+std::vector<char> bodyWithOverrunRoom(std::span<const std::uint8_t> body) {
+  constexpr std::size_t kBytesAfterOverrun = 64;
+  std::vector<char> room(2 * body.size() + kBytesAfterOverrun, 0);
+  std::copy(body.begin(), body.end(), room.begin());
+  return room;
+}
 }  // namespace
 
 navigation::Result<navigation::Success> decodeCdr(std::span<const std::uint8_t> cdr,
@@ -34,8 +48,8 @@ navigation::Result<navigation::Success> decodeCdr(std::span<const std::uint8_t> 
     return navigation::Error{std::string(descriptor.m_typename) +
                              ": parameter-list CDR is not read here"};
   }
-  std::vector<char> body(cdr.begin() + 4, cdr.end());
-  std::uint32_t size = static_cast<std::uint32_t>(body.size());
+  const std::uint32_t size = static_cast<std::uint32_t>(cdr.size() - 4);
+  std::vector<char> body = bodyWithOverrunRoom(cdr.subspan(4));
   std::uint32_t offset = 0;
   const bool swap = little != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
   if (dds_stream_normalize_data(body.data(), &offset, size, swap, version, descriptor.m_ops) ==
@@ -43,6 +57,10 @@ navigation::Result<navigation::Success> decodeCdr(std::span<const std::uint8_t> 
     return navigation::Error{std::string(descriptor.m_typename) + ": " +
                              std::to_string(cdr.size()) +
                              " bytes that are not a valid sample of the type (lengths or bounds)"};
+  }
+  if (offset > size) {
+    return navigation::Error{std::string(descriptor.m_typename) + ": " +
+                             std::to_string(cdr.size()) + " bytes that end inside an 8-byte value"};
   }
   dds_istream_t in;
   dds_istream_init(&in, size, body.data(), version);

@@ -229,6 +229,12 @@ class FileReader {
       if (uncompressed_size != records.size()) return fail("sizes disagree");
       plain.assign(records.begin(), records.end());
     } else if (compression == "zstd") {
+      // The frame states its size: a claim it does not back is not allocated (found by
+      // fuzzing: a chunk claiming 4 GB).
+      const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
+      if (framed == ZSTD_CONTENTSIZE_ERROR) return fail("not a zstd frame");
+      if (framed == ZSTD_CONTENTSIZE_UNKNOWN) return fail("zstd frame without its size");
+      if (framed != uncompressed_size) return fail("sizes disagree");
       plain.resize(uncompressed_size);
       const std::size_t n =
           ZSTD_decompress(plain.data(), plain.size(), records.data(), records.size());
