@@ -77,7 +77,7 @@ gtest_discover_tests(dds_adapter_tests DISCOVERY_MODE PRE_TEST PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
 # The services' nodes (SINS, fusion, advisor) in one process, without DDS.
-add_executable(nodes_tests nodes/nodes_test.cpp)
+add_executable(nodes_tests nodes/nodes_test.cpp nodes/outbox_test.cpp)
 target_link_libraries(nodes_tests PRIVATE monorail_nodes monorail_simulation GTest::gtest_main)
 gtest_discover_tests(nodes_tests DISCOVERY_MODE PRE_TEST)
 
@@ -119,6 +119,12 @@ if(NOT MONORAIL_SANITIZE)
   add_test(NAME dds_two_cranes_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/chain-test 17)
   set_tests_properties(dds_two_cranes_chain PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  # Two cranes with every process dropping 5 % of what it sends: nothing of the navigation's
+  # inputs lost, no write timed out (tests/dds/lossy-test).
+  add_test(NAME dds_lossy_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/lossy-test 27)
+  set_tests_properties(dds_lossy_links PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 180
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
   # The dispatch client example (deploy/examples/dispatch-client/) against one crane's services.
   add_test(NAME dds_dispatch_client_example

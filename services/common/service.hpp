@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../nodes/report.hpp"
@@ -109,6 +110,8 @@ class Status : public nodes::Report {
   /// Publishes the heartbeat once a second of wall time, and at once after a change of state
   /// (degraded included).
   void beat();
+  /// The counters, into the log: the last word of a service that stops.
+  void logTotals() const;
 
  private:
   void publish();
@@ -129,20 +132,31 @@ void listenGuarded(std::optional<dds::DataListener>& slot, dds_entity_t reader, 
 /// timeout) until a shutdown signal, beating the heartbeat on the way. It holds `guard` while it
 /// works, as the service's dds::DataListener callbacks do, so that the node and the status see
 /// one thread at a time.
-template <typename OnWake>
-void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& on_wake) {
+/// After each turn, `unguarded` runs without the guard (what may wait on the readers).
+template <typename OnWake, typename Unguarded>
+void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& on_wake,
+             Unguarded&& unguarded) {
   {
     const std::lock_guard lock(guard);
     status.setState(monorail_SERVICE_RUNNING);
   }
   while (!waitset.stopping()) {
     const std::vector<dds_entity_t> woken = waitset.wait(DDS_MSECS(100));
-    const std::lock_guard lock(guard);
-    on_wake(woken);
-    status.beat();
+    {
+      const std::lock_guard lock(guard);
+      on_wake(woken);
+      status.beat();
+    }
+    unguarded();
   }
   const std::lock_guard lock(guard);
   status.setState(monorail_SERVICE_STOPPING);
+  status.logTotals();
+}
+
+template <typename OnWake>
+void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& on_wake) {
+  runLoop(waitset, status, guard, std::forward<OnWake>(on_wake), [] {});
 }
 
 void setUpLogging(const std::string& service, const std::string& level);

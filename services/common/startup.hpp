@@ -125,11 +125,16 @@ int runNavigationService(Startup& startup, ReadSettings read_settings) {
   if (!map) return startup.fail(map.error().message);
   startup.announce();
   return startup.run([&](dds::Participant& participant) {
-    Service service(settings.value(), map.value(), participant);
+    // The waitset first: it outlives the service, whose listener may wake it to the end.
     dds::WaitSet waitset(participant);
+    Service service(settings.value(), map.value(), participant);
     service.attach(waitset);
     startup.signals().notify(waitset);
-    runLoop(waitset, service.status(), service.guard(), [&](const auto&) { service.onWake(); });
+    runLoop(
+        waitset, service.status(), service.guard(), [&](const auto&) { service.onWake(); },
+        [&] {
+          if constexpr (requires { service.drainOutboxes(); }) service.drainOutboxes();
+        });
   });
 }
 

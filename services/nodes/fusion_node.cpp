@@ -18,6 +18,7 @@ FusionNode::FusionNode(const FusionNodeSettings& settings, const navigation::Tra
 void FusionNode::onRead(const monorail_RfidRead& read) {
   if (std::string(read.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
+  followSequence("RfidRead", read.sequence_number, read_sequence_[read.reader_id]);
   auto converted = dds::fromDds(read);
   if (!converted) return report_.rejected(converted.error().message);
   fusion_.addRead(converted.value());
@@ -26,9 +27,21 @@ void FusionNode::onRead(const monorail_RfidRead& read) {
 void FusionNode::onDrive(const monorail_DriveState& drive) {
   if (std::string(drive.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
+  followSequence("DriveState", drive.sequence_number, drive_sequence_);
   auto converted = dds::fromDds(drive);
   if (!converted) return report_.rejected(converted.error().message);
   fusion_.addDrive(converted.value());
+}
+
+// Reads and drive states are taken whenever they come, so a number below the last is a new run
+// of the source (or a repeat), not an error; only a skipped number means samples never came.
+void FusionNode::followSequence(const char* topic, std::uint64_t sequence, std::uint64_t& last) {
+  if (last != 0 && sequence > last + 1) {
+    report_.lost(sequence - last - 1, std::string(topic) + " crane '" + settings_.crane_id +
+                                          "': sequence " + std::to_string(sequence) + " after " +
+                                          std::to_string(last));
+  }
+  last = sequence;
 }
 
 void FusionNode::onState(const monorail_NavState& state) {

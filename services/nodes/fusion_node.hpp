@@ -4,6 +4,7 @@
 // reprocessing feeds it a SinsNode's states and a capture's reads.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "monorail.h"
@@ -43,6 +44,8 @@ class FusionNode {
   void publishFixes();
   /// Logs and reports a change of what the fusion makes of the odometer.
   void noteOdometer();
+  /// Counts the numbers a source skipped as samples lost.
+  void followSequence(const char* topic, std::uint64_t sequence, std::uint64_t& last);
 
   FusionNodeSettings settings_;
   navigation::TrackFusion fusion_;
@@ -50,6 +53,8 @@ class FusionNode {
   FusionOutputs outputs_;
   std::uint64_t run_id_ = 0;
   std::uint64_t sequence_ = 0;
+  std::map<std::int32_t, std::uint64_t> read_sequence_;  ///< by reader: each numbers its own
+  std::uint64_t drive_sequence_ = 0;
   navigation::OdometerStatus odometer_ = navigation::OdometerStatus::kAbsent;
 };
 

@@ -3,11 +3,13 @@
 // reads are taken at the first update at or after their time, whenever they arrive. When the
 // SINS aligns anew (a new run), the fusion starts again where its last solution was.
 // NavStates are handled in Cyclone's receive thread as they arrive (dds::DataListener): the
-// chain's latency is one thread wake-up shorter.
+// chain's latency is one thread wake-up shorter. What that thread writes never waits there
+// (service::Outbox).
 #include <mutex>
 #include <optional>
 
 #include "../common/node_settings.hpp"
+#include "../common/outbox.hpp"
 #include "../common/startup.hpp"
 
 namespace monorail {
@@ -22,14 +24,17 @@ class Fusion {
         states_(participant, crane_id_),
         reads_(participant, crane_id_),
         drive_(participant, crane_id_),
-        corrections_(participant, crane_id_),
-        poses_(participant, crane_id_),
-        fixes_(participant, crane_id_),
+        corrections_(participant, crane_id_, dds::WriteWait::kNever),
+        poses_(participant, crane_id_, dds::WriteWait::kNever),
+        fixes_(participant, crane_id_, dds::WriteWait::kNever),
         status_(participant, "monorail-rfid-fusion", settings.crane_id),
+        correction_box_(corrections_, status_, [this] { wakeService(); }),
+        pose_box_(poses_, status_, [this] { wakeService(); }),
+        fix_box_(fixes_, status_, [this] { wakeService(); }),
         node_(settings, map, status_,
-              {[this](const monorail_NavCorrection& c) { status_.send(corrections_, c); },
-               [this](const monorail_FusedPose& p) { status_.send(poses_, p); },
-               [this](const monorail_RailFix& f) { status_.send(fixes_, f); }}) {
+              {[this](const monorail_NavCorrection& c) { correction_box_.send(c); },
+               [this](const monorail_FusedPose& p) { pose_box_.send(p); },
+               [this](const monorail_RailFix& f) { fix_box_.send(f); }}) {
     service::listenGuarded(state_listener_, states_.handle(), guard_, status_, "NavStates",
                            [this] { onWake(); });
   }
@@ -39,6 +44,14 @@ class Fusion {
     waitset.attach(states_.handle());
     waitset.attach(reads_.handle());
     waitset.attach(drive_.handle());
+    const std::lock_guard lock(guard_);
+    waitset_ = &waitset;
+  }
+  /// The service's thread, not holding guard(): writes what waited for the readers.
+  void drainOutboxes() {
+    correction_box_.drain(guard_, kAckWait);
+    pose_box_.drain(guard_, kAckWait);
+    fix_box_.drain(guard_, kAckWait);
   }
   service::Status& status() { return status_; }
   std::mutex& guard() { return guard_; }
@@ -61,6 +74,12 @@ class Fusion {
   }
 
  private:
+  static constexpr dds_duration_t kAckWait = DDS_MSECS(100);
+  /// Holding guard().
+  void wakeService() {
+    if (waitset_ != nullptr) waitset_->wake();
+  }
+
   std::string crane_id_;
   dds::Reader<monorail_NavState> states_;
   dds::Reader<monorail_RfidRead> reads_;
@@ -69,8 +88,12 @@ class Fusion {
   dds::Writer<monorail_FusedPose> poses_;
   dds::Writer<monorail_RailFix> fixes_;
   service::Status status_;
+  service::Outbox<dds::Writer<monorail_NavCorrection>> correction_box_;
+  service::Outbox<dds::Writer<monorail_FusedPose>> pose_box_;
+  service::Outbox<dds::Writer<monorail_RailFix>> fix_box_;
   nodes::FusionNode node_;
   std::mutex guard_;  ///< the node and the status, between the listener and the service's thread
+  dds::WaitSet* waitset_ = nullptr;
   /// Last: it goes first, before what its callback uses.
   std::optional<dds::DataListener> state_listener_;
 };

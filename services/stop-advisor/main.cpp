@@ -3,12 +3,14 @@
 // time and at once when the phase or the claim changes. When poses stop coming (the fusion or
 // the SINS died or stalled) it advises standing still, every 100 ms, until they return.
 // Poses are handled in Cyclone's receive thread as they arrive (dds::DataListener): the
-// chain's latency is one thread wake-up shorter.
+// chain's latency is one thread wake-up shorter. What that thread writes never waits there
+// (service::Outbox).
 #include <chrono>
 #include <mutex>
 #include <optional>
 
 #include "../common/node_settings.hpp"
+#include "../common/outbox.hpp"
 #include "../common/startup.hpp"
 
 namespace monorail {
@@ -23,10 +25,14 @@ class Advisor {
         pose_timeout_(settings.pose_timeout_s),
         poses_(participant, crane_id_),
         targets_(participant, crane_id_),
-        advisories_(participant, crane_id_),
+        advisories_(participant, crane_id_, dds::WriteWait::kNever),
         status_(participant, "monorail-stop-advisor", settings.node.crane_id),
+        advisory_box_(advisories_, status_,
+                      [this] {
+                        if (waitset_ != nullptr) waitset_->wake();
+                      }),
         node_(settings.node, map, status_,
-              [this](const monorail_StopAdvisory& a) { status_.send(advisories_, a); }) {
+              [this](const monorail_StopAdvisory& a) { advisory_box_.send(a); }) {
     service::listenGuarded(pose_listener_, poses_.handle(), guard_, status_, "FusedPoses",
                            [this] { onWake(); });
   }
@@ -35,7 +41,11 @@ class Advisor {
   void attach(dds::WaitSet& waitset) {
     waitset.attach(poses_.handle());
     waitset.attach(targets_.handle());
+    const std::lock_guard lock(guard_);
+    waitset_ = &waitset;
   }
+  /// The service's thread, not holding guard(): writes what waited for the readers.
+  void drainOutboxes() { advisory_box_.drain(guard_, DDS_MSECS(100)); }
   service::Status& status() { return status_; }
   std::mutex& guard() { return guard_; }
 
@@ -69,11 +79,13 @@ class Advisor {
   dds::Reader<monorail_StopTarget> targets_;
   dds::Writer<monorail_StopAdvisory> advisories_;
   service::Status status_;
+  service::Outbox<dds::Writer<monorail_StopAdvisory>> advisory_box_;
   nodes::AdvisorNode node_;
   std::chrono::steady_clock::time_point last_pose_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_safe_{};
   bool waiting_ = false;  ///< advising to stand for want of poses
   std::mutex guard_;  ///< the node and the status, between the listener and the service's thread
+  dds::WaitSet* waitset_ = nullptr;
   /// Last: it goes first, before what its callback uses.
   std::optional<dds::DataListener> pose_listener_;
 };

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -247,6 +248,33 @@ TEST(FusionNodeTest, AnswersEveryUpdateAtOnceAndHoldsAStandingCraneWhereItStands
   EXPECT_NEAR(chain.poses_.back().sigma_chainage_m, standingNavigator().init_chainage_sigma_m,
               1e-5);
   EXPECT_EQ(chain.fusion_report_.samples_rejected, 0u);
+}
+
+TEST(FusionNodeTest, CountsTheReadsAndDriveStatesThatNeverCame) {
+  Chain chain;
+  const auto read = [&](std::int32_t reader, std::uint64_t sequence) {
+    monorail_RfidRead r{};
+    std::strcpy(r.crane_id, kCrane);
+    r.reader_id = reader;
+    r.sequence_number = sequence;
+    chain.fusion_.onRead(r);
+  };
+  const auto drive = [&](std::uint64_t sequence) {
+    monorail_DriveState d{};
+    std::strcpy(d.crane_id, kCrane);
+    d.sequence_number = sequence;
+    chain.fusion_.onDrive(d);
+  };
+  // Reader 1 skips 3 and 4; reader 2 numbers its own reads; reader 1 starting again is no gap.
+  for (std::uint64_t n : {1, 2, 5}) read(1, n);
+  read(2, 1);
+  read(1, 1);
+  EXPECT_EQ(chain.fusion_report_.samples_lost, 2u);
+  for (std::uint64_t n : {1, 2, 4}) drive(n);
+  EXPECT_EQ(chain.fusion_report_.samples_lost, 3u);
+  EXPECT_NE(chain.fusion_report_.lastError().find("DriveState crane 'crane-7': sequence 4 after 2"),
+            std::string::npos)
+      << chain.fusion_report_.lastError();
 }
 
 TEST(AdvisorNodeTest, HoldsAStandingCraneAtItsTargetAndForgetsTheTargetWhenDisposed) {

@@ -44,11 +44,21 @@ struct StatusCounts {
   int matched_endpoints = 0;  ///< matched readers (of a writer) or writers (of a reader)
 };
 
+/// How long a write waits while a reliable writer's history is full of what its readers have
+/// not acknowledged: the topic's 10 s, or not at all (a writer of Cyclone's receive thread,
+/// which is the thread that takes the acknowledgements in).
+enum class WriteWait { kTopics, kNever };
+enum class WriteOutcome { kWritten, kHistoryFull, kFailed };
+
 template <typename T>
 class Writer {
  public:
-  Writer(const Participant& participant, const std::string& partition) : topic_(participant) {
+  using Sample = T;
+  Writer(const Participant& participant, const std::string& partition,
+         WriteWait wait = WriteWait::kTopics)
+      : topic_(participant) {
     const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
+    if (wait == WriteWait::kNever) dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, 0);
     writer_ =
         Entity(check(dds_create_writer(participant.handle(), topic_.handle(), qos.get(), nullptr),
                      std::string("creating a writer of ") + TopicTraits<T>::kName +
@@ -58,6 +68,19 @@ class Writer {
   std::string write(const T& sample) {
     const dds_return_t code = dds_write(writer_.handle(), &sample);
     return code < 0 ? describe(std::string("writing ") + TopicTraits<T>::kName, code) : "";
+  }
+  /// Writes one sample, telling a full history (the sample not written: a writer that never
+  /// waits gives up at once) from a failure, whose text goes to `error`.
+  WriteOutcome tryWrite(const T& sample, std::string& error) {
+    const dds_return_t code = dds_write(writer_.handle(), &sample);
+    if (code == DDS_RETCODE_TIMEOUT) return WriteOutcome::kHistoryFull;
+    if (code >= 0) return WriteOutcome::kWritten;
+    error = describe(std::string("writing ") + TopicTraits<T>::kName, code);
+    return WriteOutcome::kFailed;
+  }
+  /// Waits up to `timeout` for every reader to acknowledge what was written; false on timeout.
+  bool waitForAcks(dds_duration_t timeout) {
+    return dds_wait_for_acks(writer_.handle(), timeout) == DDS_RETCODE_OK;
   }
   std::string dispose(const T& sample) {
     const dds_return_t code = dds_dispose(writer_.handle(), &sample);
