@@ -1,8 +1,10 @@
 // monorail-sim: the simulated crane as a process. It publishes what its IMU, RFID reader and
 // crane control would (ImuBatch, RfidRead, DriveState) and its truth (CraneTruth), on a simulated
 // clock paced at --rate times real time, and drives as crane control would on the StopAdvisory it
-// receives. It judges the navigation against its truth as it goes, and when the crane has stood
-// still at the end of a stop it writes the result and ends.
+// receives, as long as it comes on time: advice made from IMU samples more than
+// --max-advice-age seconds of the crane's clock old is no advice, and the crane stands until
+// advice is on time again. It judges the navigation against its truth as it goes, and when
+// the crane has stood still at the end of a stop it writes the result and ends.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,7 +30,8 @@ struct SimOptions {
   int batch = 1;
   double max_seconds = 1200.0;
   double settle_s = 5.0;
-  int wait_readers = 1;  ///< of its IMU and RFID topics, before the clock starts
+  int wait_readers = 1;           ///< of its IMU and RFID topics, before the clock starts
+  double max_advice_age_s = 1.0;  ///< of the crane's clock, from the IMU sample advice reflects
   std::string result_path;
 };
 
@@ -84,6 +87,7 @@ class Sim {
       if (step.imu.t_ns % 100'000'000 == 0) publishTruth(t_s);
       std::this_thread::sleep_until(start + std::chrono::duration<double>(t_s / options_.rate));
       takeInputs(t_s);
+      watchAdviceAge(t_s);
       status_.beat();
       // The services may lag the simulated clock (the alignment takes a while to compute), so
       // the stop is over only after the crane has moved.
@@ -172,6 +176,32 @@ class Sim {
            last_phase_ == navigation::StopPhase::kOvershoot;
   }
 
+  /// Crane control's watch of the advice, in its own clock (the IMU's time base): advice that
+  /// reflects IMU samples older than max_advice_age_s is late (also when none comes), and the
+  /// crane stands until advice is on time again. Each episode is logged and counted. Before
+  /// its first pose the advisor says stand, with no IMU time to judge it by.
+  void watchAdviceAge(double t_s) {
+    const double age_s = t_s - advice_input_s_;
+    const bool late = advice_input_s_ > 0.0 && age_s > options_.max_advice_age_s;
+    if (late == advice_late_) return;
+    advice_late_ = late;
+    // Late advice comes and goes while the navigation lags: the first ten episodes and every
+    // hundredth are logged, all counted.
+    if (late) ++late_advice_episodes_;
+    const bool logged = late_advice_episodes_ <= 10 || late_advice_episodes_ % 100 == 0;
+    if (late) {
+      if (logged) {
+        status_.error(fmt::format(
+            "advice {:.2f} s old at t {:.2f} s (more than {:.2f} s): standing ({} times so far)",
+            age_s, t_s, options_.max_advice_age_s, late_advice_episodes_));
+      }
+      crane_.command(t_s, 0.0);
+    } else {
+      if (logged) spdlog::info("advice on time again at t {:.2f} s: following it", t_s);
+      crane_.command(t_s, last_speed_);
+    }
+  }
+
   void takeInputs(double t_s) {
     advisories_.updateStatus(status_.wire);
     advisories_.takeAll([&](const monorail_StopAdvisory& a, const dds_sample_info_t& info) {
@@ -180,11 +210,12 @@ class Sim {
       auto advisory = dds::fromDds(a);
       if (!advisory) return status_.rejected(advisory.error().message);
       last_speed_ = advisory.value().advised_speed_mps;
+      if (a.input_t_ns != 0) advice_input_s_ = navigation::secondsFromNanoseconds(a.input_t_ns);
       // Dispatch may end the stop (and the advisor go idle) before the crane has come to rest
       // after an overshoot: the stop's last phase is what the run ended in.
       if (advisory.value().phase != navigation::StopPhase::kIdle)
         last_phase_ = advisory.value().phase;
-      crane_.command(t_s, last_speed_);
+      if (!advice_late_) crane_.command(t_s, last_speed_);
       if (advisory.value().in_tolerance && evaluation_.target) {
         evaluation_.claimed = true;
         const double truth_m = crane_.truth(t_s).value;
@@ -257,6 +288,9 @@ class Sim {
   std::uint64_t read_sequence_ = 0;
   std::uint64_t drive_sequence_ = 0;
   double last_speed_ = 0.0;
+  double advice_input_s_ = 0.0;  ///< the IMU sample time the last advice reflects
+  bool advice_late_ = false;
+  int late_advice_episodes_ = 0;
   navigation::StopPhase last_phase_ = navigation::StopPhase::kIdle;
   Evaluation evaluation_;
   std::set<std::string> read_tags_;
@@ -308,6 +342,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-seconds", options.max_seconds, "simulated time at most")
       ->check(CLI::Range(1.0, 1e6));
   app.add_option("--result", options.result_path, "the stop's result (JSON)");
+  app.add_option("--max-advice-age", options.max_advice_age_s,
+                 "advice from IMU samples older than this (s of the crane's clock) is none: stand")
+      ->check(CLI::Range(0.01, 1e6));
   app.add_option("--wait-readers", options.wait_readers,
                  "readers of ImuBatch and RfidRead to wait for before starting (10 s at most)")
       ->check(CLI::Range(0, 100));
