@@ -49,23 +49,28 @@ class Outbox {
     if (waiting_.size() == 1) wake_();
   }
 
-  /// On the service's thread, not holding `guard`: while samples wait, waits up to `timeout`
-  /// for the readers' acknowledgements, then writes what waits, in order, until the history is
-  /// full again.
+  /// On the service's thread, not holding `guard`: while samples wait, waits for the readers'
+  /// acknowledgements and writes what waits, in order, until none waits or a wait of
+  /// `timeout` goes unanswered (the service's next turn tries again).
   void drain(std::mutex& guard, dds_duration_t timeout) {
-    {
+    for (;;) {
+      {
+        const std::lock_guard lock(guard);
+        if (waiting_.empty()) return;
+      }
+      if (!writer_.waitForAcks(timeout)) return;
       const std::lock_guard lock(guard);
-      if (waiting_.empty()) return;
+      const std::size_t before = waiting_.size();
+      while (!waiting_.empty() && write(waiting_.front())) waiting_.pop_front();
+      if (waiting_.size() == before) return;  // acknowledged, yet no room: the next turn
     }
-    writer_.waitForAcks(timeout);
-    const std::lock_guard lock(guard);
-    while (!waiting_.empty() && write(waiting_.front())) waiting_.pop_front();
   }
 
   std::size_t waiting() const { return waiting_.size(); }
 
  private:
-  /// False when the history is full: the sample is to wait. A failure is counted and dropped.
+  /// False when the history is full: the sample is to wait. A failure is logged and kept as
+  /// the last error, and the sample dropped.
   bool write(const Sample& sample) {
     std::string error;
     switch (writer_.tryWrite(sample, error)) {

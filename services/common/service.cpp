@@ -300,10 +300,10 @@ void Status::publish() {
 
 void Status::logTotals() const {
   spdlog::info(
-      "stopping: {} samples in, {} out, {} rejected, {} lost ({} of them seen by DDS), {} "
-      "deadlines missed, {} liveliness lost",
-      samples_in, samples_out, samples_rejected, samples_lost + wire.samples_lost,
-      wire.samples_lost, wire.deadlines_missed, wire.liveliness_lost);
+      "stopping: {} samples in, {} out, {} rejected, {} lost (by their numbers, or dropped), {} "
+      "lost by DDS's count, {} deadlines missed, {} liveliness lost",
+      samples_in, samples_out, samples_rejected, samples_lost, wire.samples_lost,
+      wire.deadlines_missed, wire.liveliness_lost);
 }
 
 void setUpLogging(const std::string& service, const std::string& level) {

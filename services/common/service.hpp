@@ -12,7 +12,6 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "../nodes/report.hpp"
@@ -132,7 +131,8 @@ void listenGuarded(std::optional<dds::DataListener>& slot, dds_entity_t reader, 
 /// timeout) until a shutdown signal, beating the heartbeat on the way. It holds `guard` while it
 /// works, as the service's dds::DataListener callbacks do, so that the node and the status see
 /// one thread at a time.
-/// After each turn, `unguarded` runs without the guard (what may wait on the readers).
+/// After each turn, and once more at the end, `unguarded` runs without the guard (what may wait
+/// on the readers).
 template <typename OnWake, typename Unguarded>
 void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& on_wake,
              Unguarded&& unguarded) {
@@ -149,14 +149,10 @@ void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& 
     }
     unguarded();
   }
+  unguarded();
   const std::lock_guard lock(guard);
   status.setState(monorail_SERVICE_STOPPING);
   status.logTotals();
-}
-
-template <typename OnWake>
-void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& on_wake) {
-  runLoop(waitset, status, guard, std::forward<OnWake>(on_wake), [] {});
 }
 
 void setUpLogging(const std::string& service, const std::string& level);

@@ -18,23 +18,32 @@ FusionNode::FusionNode(const FusionNodeSettings& settings, const navigation::Tra
 void FusionNode::onRead(const monorail_RfidRead& read) {
   if (std::string(read.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
-  followSequence("RfidRead", read.sequence_number, read_sequence_[read.reader_id]);
   auto converted = dds::fromDds(read);
   if (!converted) return report_.rejected(converted.error().message);
+  // A crane has a reader or two: the numbers of more than 16 are not followed, so that a
+  // stream of made-up reader ids cannot grow the map.
+  constexpr std::size_t kFollowedReaders = 16;
+  auto reader = read_sequence_.find(read.reader_id);
+  if (reader == read_sequence_.end() && read_sequence_.size() < kFollowedReaders) {
+    reader = read_sequence_.emplace(read.reader_id, 0).first;
+  }
+  if (reader != read_sequence_.end())
+    followSequence("RfidRead", read.sequence_number, reader->second);
   fusion_.addRead(converted.value());
 }
 
 void FusionNode::onDrive(const monorail_DriveState& drive) {
   if (std::string(drive.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
-  followSequence("DriveState", drive.sequence_number, drive_sequence_);
   auto converted = dds::fromDds(drive);
   if (!converted) return report_.rejected(converted.error().message);
+  followSequence("DriveState", drive.sequence_number, drive_sequence_);
   fusion_.addDrive(converted.value());
 }
 
 // Reads and drive states are taken whenever they come, so a number below the last is a new run
 // of the source (or a repeat), not an error; only a skipped number means samples never came.
+// Followed after the sample passed its checks: a garbage number counts nothing.
 void FusionNode::followSequence(const char* topic, std::uint64_t sequence, std::uint64_t& last) {
   if (last != 0 && sequence > last + 1) {
     report_.lost(sequence - last - 1, std::string(topic) + " crane '" + settings_.crane_id +

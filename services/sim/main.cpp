@@ -178,7 +178,7 @@ class Sim {
 
   /// Crane control's watch of the advice, in its own clock (the IMU's time base): advice that
   /// reflects IMU samples older than max_advice_age_s is late (also when none comes), and the
-  /// crane stands until advice is on time again. Each episode is logged and counted. Before
+  /// crane stands until advice is on time again. Each episode is counted. Before
   /// its first pose the advisor says stand, with no IMU time to judge it by.
   void watchAdviceAge(double t_s) {
     const double age_s = t_s - advice_input_s_;

@@ -45,7 +45,7 @@ class Advisor {
     waitset_ = &waitset;
   }
   /// The service's thread, not holding guard(): writes what waited for the readers.
-  void drainOutboxes() { advisory_box_.drain(guard_, DDS_MSECS(100)); }
+  void drainOutboxes() { advisory_box_.drain(guard_, kAckWait); }
   service::Status& status() { return status_; }
   std::mutex& guard() { return guard_; }
 
@@ -73,6 +73,7 @@ class Advisor {
   }
 
  private:
+  static constexpr dds_duration_t kAckWait = DDS_MSECS(100);
   std::string crane_id_;
   std::chrono::duration<double> pose_timeout_;
   dds::Reader<monorail_FusedPose> poses_;

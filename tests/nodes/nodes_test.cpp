@@ -257,12 +257,22 @@ TEST(FusionNodeTest, CountsTheReadsAndDriveStatesThatNeverCame) {
     std::strcpy(r.crane_id, kCrane);
     r.reader_id = reader;
     r.sequence_number = sequence;
+    std::strcpy(r.epc, "E28011606000000000000001");
+    r.rssi_dbm = -52.0;
     chain.fusion_.onRead(r);
   };
   const auto drive = [&](std::uint64_t sequence) {
     monorail_DriveState d{};
     std::strcpy(d.crane_id, kCrane);
     d.sequence_number = sequence;
+    chain.fusion_.onDrive(d);
+  };
+  const auto drive_with_speeds = [&](std::uint64_t sequence) {
+    monorail_DriveState d{};
+    std::strcpy(d.crane_id, kCrane);
+    d.sequence_number = sequence;
+    d.has_encoder_count = true;
+    d.has_wheel_speed = true;  // both: refused
     chain.fusion_.onDrive(d);
   };
   // Reader 1 skips 3 and 4; reader 2 numbers its own reads; reader 1 starting again is no gap.
@@ -275,6 +285,9 @@ TEST(FusionNodeTest, CountsTheReadsAndDriveStatesThatNeverCame) {
   EXPECT_NE(chain.fusion_report_.lastError().find("DriveState crane 'crane-7': sequence 4 after 2"),
             std::string::npos)
       << chain.fusion_report_.lastError();
+  // A sample its checks refuse counts nothing, whatever its number.
+  drive_with_speeds(1'000'000);
+  EXPECT_EQ(chain.fusion_report_.samples_lost, 3u);
 }
 
 TEST(AdvisorNodeTest, HoldsAStandingCraneAtItsTargetAndForgetsTheTargetWhenDisposed) {

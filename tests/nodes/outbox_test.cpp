@@ -1,6 +1,6 @@
 // The outbox of the writers of Cyclone's receive thread, over a writer whose history fills and
 // empties on the test's word: what waits keeps its order, the capacity drops the oldest and
-// counts it, a failure is counted and not retried.
+// counts it, a failure is reported and not retried.
 #include "../../services/common/outbox.hpp"
 
 #include <gtest/gtest.h>
@@ -94,7 +94,7 @@ TEST(OutboxTest, PastItsCapacityTheOldestIsDroppedAndCountedLost) {
   EXPECT_EQ(box.writer.written.back(), sent);
 }
 
-TEST(OutboxTest, AFailedWriteIsCountedAndNotRetried) {
+TEST(OutboxTest, AFailedWriteIsReportedAndNotRetried) {
   Box box;
   box.writer.fail = true;
   box.outbox.send(1);

@@ -10,7 +10,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "monorail/adapters/mcap.hpp"
@@ -56,6 +59,37 @@ class MappedFile {
   const std::uint8_t* data_ = nullptr;
   std::size_t size_ = 0;
 };
+
+/// Decompresses a zstd chunk into `out`, which grows only as output comes and never past one
+/// byte more than `size`: a chunk or frame claiming more than its data makes allocates nothing
+/// for the claim (found by fuzzing: a chunk claiming 4 GB). Several frames, and frames without
+/// their size, are read too. An error in words, or nullopt.
+std::optional<std::string> decompressZstd(std::span<const std::uint8_t> in, std::uint64_t size,
+                                          std::vector<std::uint8_t>& out) {
+  const std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> context(ZSTD_createDCtx(),
+                                                                        ZSTD_freeDCtx);
+  if (!context) return "zstd: no memory for a context";
+  constexpr std::uint64_t kGrowth = std::uint64_t{1} << 20;
+  ZSTD_inBuffer input{in.data(), in.size(), 0};
+  std::size_t produced = 0;
+  std::size_t unfinished = 1;  // nonzero while a frame is not decoded to its end
+  while (input.pos < input.size || unfinished != 0) {
+    if (produced == out.size()) {
+      if (produced > size) return "decompressed past the size it states";
+      out.resize(static_cast<std::size_t>(std::min<std::uint64_t>(size + 1, produced + kGrowth)));
+    }
+    ZSTD_outBuffer output{out.data(), out.size(), produced};
+    const std::size_t consumed = input.pos;
+    unfinished = ZSTD_decompressStream(context.get(), &output, &input);
+    if (ZSTD_isError(unfinished)) return std::string("zstd: ") + ZSTD_getErrorName(unfinished);
+    const bool progress = output.pos > produced || input.pos > consumed;
+    produced = output.pos;
+    if (!progress) return "a zstd frame cut short";
+  }
+  out.resize(produced);
+  if (produced != size) return "decompressed to a size other than it says";
+  return std::nullopt;
+}
 
 std::string opcodeName(std::uint8_t op) {
   std::ostringstream out;
@@ -229,17 +263,7 @@ class FileReader {
       if (uncompressed_size != records.size()) return fail("sizes disagree");
       plain.assign(records.begin(), records.end());
     } else if (compression == "zstd") {
-      // The frame states its size: a claim it does not back is not allocated (found by
-      // fuzzing: a chunk claiming 4 GB).
-      const unsigned long long framed = ZSTD_getFrameContentSize(records.data(), records.size());
-      if (framed == ZSTD_CONTENTSIZE_ERROR) return fail("not a zstd frame");
-      if (framed == ZSTD_CONTENTSIZE_UNKNOWN) return fail("zstd frame without its size");
-      if (framed != uncompressed_size) return fail("sizes disagree");
-      plain.resize(uncompressed_size);
-      const std::size_t n =
-          ZSTD_decompress(plain.data(), plain.size(), records.data(), records.size());
-      if (ZSTD_isError(n)) return fail(std::string("zstd: ") + ZSTD_getErrorName(n));
-      if (n != uncompressed_size) return fail("decompressed to a size other than it says");
+      if (auto error = decompressZstd(records, uncompressed_size, plain)) return fail(*error);
     } else {
       return fail("compression '" + compression + "' is not supported (zstd or none)");
     }

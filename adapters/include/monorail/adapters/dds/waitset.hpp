@@ -28,7 +28,7 @@ class WaitSet {
   std::vector<dds_entity_t> wait(dds_duration_t timeout);
   /// Wakes the wait from any thread.
   void wake();
-  /// After a wake() or a shutdown signal.
+  /// After requestStop() or a shutdown signal.
   bool stopping() const { return stopping_.load(); }
   void requestStop();
 
