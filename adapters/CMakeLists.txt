@@ -13,6 +13,14 @@ add_library(monorail_adapters
 target_include_directories(monorail_adapters PUBLIC include)
 target_link_libraries(monorail_adapters PUBLIC monorail_navigation)
 
+# Devices: their protocols (pure, fuzzed), their clocks, the serial line and the TCP link.
+add_library(monorail_devices src/devices/kvh1750.cpp src/devices/device_clock.cpp
+                             src/devices/imu_device.cpp src/devices/serial_port.cpp
+                             src/devices/llrp.cpp src/devices/reader_clock.cpp
+                             src/devices/tcp_connection.cpp src/devices/file_descriptor.cpp)
+target_include_directories(monorail_devices PUBLIC include)
+target_link_libraries(monorail_devices PUBLIC monorail_navigation)
+
 # The simulator's files: scenarios (TOML) in, a simulated run's CSV files out.
 add_library(monorail_simulation_files src/simulation/scenario_file.cpp
                                       src/simulation/simulation_csv.cpp)

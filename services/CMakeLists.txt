@@ -3,10 +3,12 @@ add_subdirectory(monorail)
 add_subdirectory(common)
 
 # The DDS services, each its own executable (issue 5). CLI11 only in their main.cpp.
-foreach(service imu sins rfid-fusion stop-advisor sim dispatch)
+foreach(service imu rfid sins rfid-fusion stop-advisor sim dispatch)
   add_executable(monorail-${service} ${service}/main.cpp)
   target_link_libraries(monorail-${service} PRIVATE monorail_service)
 endforeach()
+target_link_libraries(monorail-imu PRIVATE monorail_devices)
+target_link_libraries(monorail-rfid PRIVATE monorail_devices)
 # The simulated crane is laboratory: the scenario files and the stop trial's judgement.
 target_link_libraries(monorail-sim PRIVATE monorail_simulation_files monorail_experiments)
 

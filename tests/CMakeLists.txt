@@ -53,6 +53,15 @@ add_executable(adapter_tests
 target_link_libraries(adapter_tests PRIVATE monorail_adapters monorail_mcap GTest::gtest_main)
 gtest_discover_tests(adapter_tests DISCOVERY_MODE PRE_TEST)
 
+# Devices on serial lines: protocols, the device clock, the raw line on a pseudo-terminal.
+add_executable(device_tests adapters/devices_test.cpp adapters/llrp_test.cpp)
+target_link_libraries(device_tests PRIVATE monorail_devices GTest::gtest_main util)
+gtest_discover_tests(device_tests DISCOVERY_MODE PRE_TEST)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+add_executable(monorail-kvh-emulator devices/kvh_emulator.cpp)
+target_link_libraries(monorail-kvh-emulator PRIVATE monorail_devices monorail_adapters CLI11::CLI11
+                                                    util)
+
 # The DDS edge's codecs for captures (CDR, recorded QoS, replay keys, the order of stop
 # targets): no participant needed.
 add_executable(capture_codec_tests adapters/capture_codec_test.cpp adapters/capture_targets_test.cpp)
@@ -106,7 +115,7 @@ endif()
 
 # The multi-process tests' probe: publishes garbage, waits for statuses and advisories.
 add_executable(monorail-probe dds/probe.cpp)
-target_link_libraries(monorail-probe PRIVATE monorail_service)
+target_link_libraries(monorail-probe PRIVATE monorail_service monorail_devices)
 
 # The services as separate processes (tests/dds/*-test). Serial: they pace simulated cranes
 # against the wall clock and need both cores. Not under the sanitizers, which slow the chain
@@ -136,6 +145,30 @@ if(NOT MONORAIL_SANITIZE)
   add_test(NAME dds_two_hosts_netns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns-test 23)
   set_tests_properties(dds_two_hosts_netns PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 120 SKIP_RETURN_CODE 77
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+endif()
+
+# The serial IMU on a pseudo-terminal, at 1 kHz in real time with faults on the line and the
+# cable pulled (tests/devices/serial-imu-test): paced, so not under the sanitizers.
+if(NOT MONORAIL_SANITIZE)
+  add_test(NAME device_serial_imu COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/serial-imu-test --domain 29)
+  set_tests_properties(device_serial_imu PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 120
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+endif()
+
+# monorail-rfid publishing a file's reads, paced 20 times its time (tests/devices/rfid-file-test).
+add_test(NAME device_rfid_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/rfid-file-test 33)
+set_tests_properties(device_rfid_file PROPERTIES
+  RUN_SERIAL TRUE TIMEOUT 120
+  ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+
+# Both device edges at once, the reader played by llrpjs on loopback TCP, a simulated run at real
+# time (about 2.5 min; tests/devices/llrp-test): paced, so not under the sanitizers.
+if(NOT MONORAIL_SANITIZE)
+  add_test(NAME device_llrp_reader COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/llrp-test --domain 31 --port 15084)
+  set_tests_properties(device_llrp_reader PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 300
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 endif()
 
@@ -189,13 +222,16 @@ set_tests_properties(dds_services_refuse_bad_configuration PROPERTIES
 
 # Fuzz targets of the decoders of outside input (tests/fuzz/): with MONORAIL_FUZZ, libFuzzer's
 # binaries that tests/fuzz/run drives; in the suite, each target given its corpus once.
-set(fuzz_targets csv_readers track_files crane_config scenario_files mcap_reader cdr_decoders)
+set(fuzz_targets csv_readers track_files crane_config scenario_files mcap_reader cdr_decoders
+                 imu_device llrp_messages)
 set(fuzz_csv_readers_libraries monorail_adapters)
 set(fuzz_track_files_libraries monorail_adapters)
 set(fuzz_crane_config_libraries monorail_service)
 set(fuzz_scenario_files_libraries monorail_simulation_files)
 set(fuzz_mcap_reader_libraries monorail_mcap)
 set(fuzz_cdr_decoders_libraries monorail_dds)
+set(fuzz_imu_device_libraries monorail_devices)
+set(fuzz_llrp_messages_libraries monorail_devices)
 foreach(target ${fuzz_targets})
   if(MONORAIL_FUZZ)
     add_executable(fuzz_${target} fuzz/${target}.cpp)

@@ -82,6 +82,30 @@ bool Section::flag(const std::string& key, bool fallback) {
   return **value;
 }
 
+Section::Matrix3 Section::matrix3(const std::string& key, const Matrix3& fallback) {
+  known_.insert(key);
+  const toml::table* table = document_->section(name_);
+  const toml::node* node = table == nullptr ? nullptr : table->get(key);
+  if (node == nullptr) return fallback;
+  Matrix3 matrix{};
+  const toml::array* rows = node->as_array();
+  bool shaped = rows != nullptr && rows->size() == 3;
+  for (std::size_t r = 0; shaped && r < 3; ++r) {
+    const toml::array* row = (*rows)[r].as_array();
+    shaped = row != nullptr && row->size() == 3;
+    for (std::size_t c = 0; shaped && c < 3; ++c) {
+      const auto value = (*row)[c].value<double>();
+      shaped = value.has_value();
+      if (shaped) matrix[r][c] = *value;
+    }
+  }
+  if (!shaped) {
+    if (!error_) error_ = name_ + "." + key + ": expected three rows of three numbers";
+    return fallback;
+  }
+  return matrix;
+}
+
 navigation::Result<navigation::Success> Section::finish() const {
   if (error_) return navigation::Error{*error_};
   if (const toml::table* table = document_->section(name_)) {

@@ -4,6 +4,7 @@
 // ServiceStatus heartbeat with its counters.
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -12,6 +13,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../nodes/report.hpp"
@@ -36,6 +38,9 @@ class Section {
                        std::int64_t max);
   std::string text(const std::string& key, const std::string& fallback);
   bool flag(const std::string& key, bool fallback);
+  using Matrix3 = std::array<std::array<double, 3>, 3>;
+  /// Three rows of three numbers, [[a, b, c], [d, e, f], [g, h, i]].
+  Matrix3 matrix3(const std::string& key, const Matrix3& fallback);
   /// The first problem: a wrong type, a value out of range or a key not known.
   navigation::Result<navigation::Success> finish() const;
 
@@ -153,6 +158,17 @@ void runLoop(dds::WaitSet& waitset, Status& status, std::mutex& guard, OnWake&& 
   const std::lock_guard lock(guard);
   status.setState(monorail_SERVICE_STOPPING);
   status.logTotals();
+}
+
+/// A few seconds for `writer`'s readers to be matched, for a source that starts at once (a
+/// file): what is written before is lost to them.
+template <typename T>
+void waitForReaders(const dds::Writer<T>& writer, const dds::WaitSet& stopping) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (writer.matchedReaders() == 0 && !stopping.stopping() &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 void setUpLogging(const std::string& service, const std::string& level);

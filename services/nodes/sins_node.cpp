@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "monorail/adapters/dds/convert.hpp"
@@ -35,6 +36,14 @@ void SinsNode::onBatch(const monorail_ImuBatch& batch) {
   if (std::string(batch.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
   if (!acceptSequence(batch.sequence_number)) return;
+  // The device says its numbers are not measurements: they are left out, and the next good
+  // sample then comes after a gap, bridged or starting a new alignment as any gap does.
+  if ((batch.status_flags & monorail_IMU_STATUS_SENSOR_FAULT) != 0) {
+    return report_.rejected("ImuBatch crane '" + settings_.crane_id + "' sequence " +
+                            std::to_string(batch.sequence_number) +
+                            ": the device reports a sensor fault, " +
+                            std::to_string(batch.samples._length) + " samples left out");
+  }
   auto samples = dds::fromDds(batch);
   if (!samples) return report_.rejected(samples.error().message);
   for (const navigation::ImuSample& sample : samples.value())
@@ -73,7 +82,11 @@ void SinsNode::onSample(const navigation::ImuSample& sample, std::uint64_t seque
       sample_at + navigation::toString(rejection->fault) + ": " + rejection->detail;
   if (rejection->fault != navigation::ImuFault::kGap) return report_.rejected(at);
   const std::int64_t period = *checker_.samplePeriod_ns();
-  const std::int64_t missing = (sample.t_ns - last_sample_.t_ns) / period - 1;
+  // Rounded, not truncated: a device clock's stamps are slewed, so two periods may come a few
+  // hundred ppm short of twice the period learnt; what is left after bridging is then within
+  // half a period of one, and the sample is taken.
+  const std::int64_t missing =
+      std::llround(static_cast<double>(sample.t_ns - last_sample_.t_ns) / period) - 1;
   if (missing > settings_.max_bridged_samples) {
     report_.error(at + ": too long to bridge, aligning anew");
     restart();

@@ -8,6 +8,14 @@
 //                  [--min-in N] [--seconds S]   (noticed: deadlines missed plus liveliness
 //                  lost; in: samples taken)
 //   monorail-probe --config F advisory [--seconds S]
+//   monorail-probe --config F imu-batches [--seconds S]   (every ImuBatch sample of the crane
+//                  for S seconds, or until 3 s without one after the first: a CSV line each,
+//                  sequence,flags,t_ns,dtheta_x,...,dv_z,taken_ns, taken_ns the probe's
+//                  CLOCK_MONOTONIC when it took the batch)
+//   monorail-probe --config F poses [--seconds S]   (every FusedPose of the crane, the same
+//                  way: t_ns,chainage_m,sigma_chainage_m,speed_mps,protection_level_m)
+//   monorail-probe --config F reads [--seconds S]   (every RfidRead of the crane, the same
+//                  way: sequence,t_ns,epc,antenna,rssi_dbm,taken_ns)
 //   monorail-probe --config F discover [--seconds S]   (the other participants' writers of the
 //                  project's topics it discovers: what a participant without credentials sees)
 #include <array>
@@ -21,6 +29,7 @@
 #include "../../services/common/startup.hpp"
 #include "monorail/adapters/dds/capture_schemas.hpp"
 #include "monorail/adapters/dds/convert.hpp"
+#include "monorail/adapters/devices/file_descriptor.hpp"
 
 namespace {
 
@@ -153,6 +162,75 @@ void discover(dds::Participant& participant, double seconds) {
   std::printf("\n");
 }
 
+/// Prints a CSV line for each sample of T of the crane for `seconds`, or until 3 s without
+/// one after the first.
+template <typename T, typename Print>
+void printEach(dds::Participant& participant, const std::string& crane, service::Startup& startup,
+               double seconds, const char* header, Print&& print) {
+  dds::Reader<T> reader(participant, crane);
+  dds::WaitSet waitset(participant);
+  waitset.attach(reader.handle());
+  startup.signals().notify(waitset);
+  std::printf("%s\n", header);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  std::optional<std::chrono::steady_clock::time_point> last_sample;
+  dds::StatusCounts counts;
+  while (
+      !waitset.stopping() && std::chrono::steady_clock::now() < until &&
+      (!last_sample || std::chrono::steady_clock::now() - *last_sample < std::chrono::seconds(3))) {
+    waitset.wait(DDS_MSECS(100));
+    // Taken, the statuses (matched, liveliness) stop waking the waitset.
+    reader.updateStatus(counts);
+    reader.takeAll([&](const T& sample, const dds_sample_info_t& info) {
+      if (!info.valid_data || crane != sample.crane_id) return;
+      last_sample = std::chrono::steady_clock::now();
+      print(sample);
+    });
+  }
+}
+
+void printImuBatches(dds::Participant& participant, const std::string& crane,
+                     service::Startup& startup, double seconds) {
+  printEach<monorail_ImuBatch>(
+      participant, crane, startup, seconds,
+      "sequence,flags,t_ns,dtheta_x,dtheta_y,dtheta_z,dv_x,dv_y,dv_z,taken_ns",
+      [](const monorail_ImuBatch& batch) {
+        const std::int64_t taken_ns = adapters::monotonicNow_ns();
+        for (std::uint32_t i = 0; i < batch.samples._length; ++i) {
+          const monorail_ImuIncrement& s = batch.samples._buffer[i];
+          std::printf("%llu,%u,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%lld\n",
+                      static_cast<unsigned long long>(batch.sequence_number), batch.status_flags,
+                      static_cast<long long>(s.t_ns), s.dtheta_rad[0], s.dtheta_rad[1],
+                      s.dtheta_rad[2], s.dv_mps[0], s.dv_mps[1], s.dv_mps[2],
+                      static_cast<long long>(taken_ns));
+        }
+      });
+}
+
+void printReads(dds::Participant& participant, const std::string& crane, service::Startup& startup,
+                double seconds) {
+  printEach<monorail_RfidRead>(
+      participant, crane, startup, seconds, "sequence,t_ns,epc,antenna,rssi_dbm,taken_ns",
+      [](const monorail_RfidRead& read) {
+        std::printf("%llu,%lld,%s,%d,%g,%lld\n",
+                    static_cast<unsigned long long>(read.sequence_number),
+                    static_cast<long long>(read.t_ns), read.epc, static_cast<int>(read.antenna),
+                    read.rssi_dbm, static_cast<long long>(adapters::monotonicNow_ns()));
+      });
+}
+
+void printPoses(dds::Participant& participant, const std::string& crane, service::Startup& startup,
+                double seconds) {
+  printEach<monorail_FusedPose>(participant, crane, startup, seconds,
+                                "t_ns,chainage_m,sigma_chainage_m,speed_mps,protection_level_m",
+                                [](const monorail_FusedPose& pose) {
+                                  std::printf("%lld,%.17g,%.9g,%.9g,%.9g\n",
+                                              static_cast<long long>(pose.t_ns), pose.chainage_m,
+                                              pose.sigma_chainage_m, pose.speed_mps,
+                                              pose.protection_level_m);
+                                });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -166,10 +244,11 @@ int main(int argc, char** argv) {
   unsigned long long min_in = 0;
   CLI::App& app = startup.app();
   app.add_option("mode", mode,
-                 "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory, discover")
+                 "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory, discover, "
+                 "imu-batches, poses, reads")
       ->required()
       ->check(CLI::IsMember({"garbage-imu", "garbage-rfid", "garbage-pose", "pose", "status",
-                             "advisory", "discover"}));
+                             "advisory", "discover", "imu-batches", "poses", "reads"}));
   app.add_option("--service", service_name, "with status: whose");
   app.add_option("--seconds", seconds, "how long to wait")->check(CLI::Range(0.1, 600.0));
   app.add_option("--chainage", chainage_m, "with pose: where");
@@ -187,6 +266,9 @@ int main(int argc, char** argv) {
     if (mode == "pose")
       return publishAll(participant, crane, std::vector{plainPose(crane, chainage_m)});
     if (mode == "discover") return discover(participant, seconds);
+    if (mode == "imu-batches") return printImuBatches(participant, crane, startup, seconds);
+    if (mode == "poses") return printPoses(participant, crane, startup, seconds);
+    if (mode == "reads") return printReads(participant, crane, startup, seconds);
     if (mode == "status") {
       found = waitFor<monorail_ServiceStatus>(
           participant, "", startup, seconds,

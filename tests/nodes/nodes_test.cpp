@@ -45,6 +45,8 @@ class StandingCrane {
     std::vector<navigation::ImuSample> samples;
     for (int i = 0; i < kBatch; ++i, ++k_) {
       samples.push_back(motion_.sample(k_ * kPeriod_ns, (k_ + 1) * kPeriod_ns));
+      samples.back().t_ns -= stamps_behind_ns_;
+      stamps_behind_ns_ += static_cast<std::int64_t>(kPeriod_ns * stamps_short_ppm_ * 1e-6);
     }
     dds::toDds(crane, ++sequence_, samples, 0, storage_, batch_);
     return batch_;
@@ -53,6 +55,9 @@ class StandingCrane {
   void skipNumbers(std::uint64_t batches) { sequence_ += batches; }
   /// Samples the device never sent, the batches' numbers going on.
   void skipSamples(std::int64_t samples) { k_ += samples; }
+  /// From now on, each sample's stamp comes this much short of a period after the last, as a
+  /// device clock slewing towards its model stamps them.
+  void shortenStamps(double ppm) { stamps_short_ppm_ = ppm; }
   /// Samples the device never sent, numbers and all.
   void skipTime(std::uint64_t batches) {
     sequence_ += batches;
@@ -62,6 +67,8 @@ class StandingCrane {
  private:
   simulation::StationaryOnEarth motion_;
   std::int64_t k_ = 0;
+  double stamps_short_ppm_ = 0.0;
+  std::int64_t stamps_behind_ns_ = 0;
   std::uint64_t sequence_ = 0;
   std::vector<monorail_ImuIncrement> storage_;
   monorail_ImuBatch batch_{};
@@ -197,6 +204,39 @@ TEST(SinsNodeTest, BridgesAGapOfUpToMaxBridgedSamplesAndAlignsAnewAfterALongerOn
       EXPECT_EQ(chain.states_.back().mode, monorail_NAV_ALIGNING);
     }
   }
+}
+
+TEST(SinsNodeTest, BridgesOneLostSampleOnStampsSlewedShortOfThePeriodLearnt) {
+  // GIVEN a device clock that, after the period was learnt, slews its stamps 500 ppm short
+  Chain chain;
+  chain.run_s(1.0);
+  chain.crane_.shortenStamps(500.0);
+  chain.run_s(5.0);
+  const std::uint64_t run = chain.sins_.runId();
+  // WHEN one sample is lost: two periods less 1000 ppm of one between the samples either side
+  chain.crane_.skipSamples(1);
+  chain.run_s(1.0);
+  // THEN it is bridged, and nothing after it is taken for a gap
+  EXPECT_EQ(chain.sins_report_.samples_lost, 1u);
+  EXPECT_EQ(chain.sins_report_.samples_rejected, 0u);
+  EXPECT_EQ(chain.sins_.runId(), run);
+  EXPECT_EQ(chain.states_.back().mode, monorail_NAV_NAVIGATING);
+}
+
+TEST(SinsNodeTest, LeavesOutABatchTheDeviceFlagsAsFaulty) {
+  Chain chain;
+  chain.run_s(6.0);
+  const std::uint64_t run = chain.sins_.runId();
+  monorail_ImuBatch faulty = chain.crane_.next();
+  faulty.status_flags = monorail_IMU_STATUS_SENSOR_FAULT;
+  chain.sins_.onBatch(faulty);
+  EXPECT_EQ(chain.sins_report_.samples_rejected, 1u);
+  EXPECT_NE(chain.sins_report_.lastError().find("the device reports a sensor fault, 10 samples"),
+            std::string::npos);
+  // Its 10 samples are a gap the next batch's samples come after: bridged.
+  chain.run_s(1.0);
+  EXPECT_EQ(chain.sins_report_.samples_lost, 10u);
+  EXPECT_EQ(chain.sins_.runId(), run);
 }
 
 TEST(SinsNodeTest, TakesABatchOfNumbersLostAndTimeMissingAsANewAlignment) {
