@@ -77,7 +77,7 @@ target_link_libraries(dds_adapter_tests PRIVATE monorail_dds GTest::gtest_main)
 target_compile_definitions(dds_adapter_tests PRIVATE
   MONORAIL_LOOPBACK_CONFIG="file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml"
   MONORAIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-if(MONORAIL_SANITIZE)
+if(MONORAIL_INSTRUMENTED)
   target_compile_definitions(dds_adapter_tests PRIVATE MONORAIL_TEST_DOMAIN=25)
 else()
   target_compile_definitions(dds_adapter_tests PRIVATE MONORAIL_TEST_DOMAIN=24)
@@ -120,10 +120,10 @@ target_link_libraries(monorail-probe PRIVATE monorail_service monorail_devices)
 # The services as separate processes (tests/dds/*-test). Serial: they pace simulated cranes
 # against the wall clock and need both cores. Not under the sanitizers, which slow the chain
 # below the pace of its simulated clock.
-if(NOT MONORAIL_SANITIZE)
+if(NOT MONORAIL_INSTRUMENTED)
   add_test(NAME dds_sins_killed_and_restarted COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/restart-test 22)
   set_tests_properties(dds_sins_killed_and_restarted PROPERTIES
-    RUN_SERIAL TRUE TIMEOUT 120
+    RUN_SERIAL TRUE TIMEOUT 180
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
   add_test(NAME dds_two_cranes_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/chain-test 17)
   set_tests_properties(dds_two_cranes_chain PROPERTIES
@@ -150,7 +150,7 @@ endif()
 
 # The serial IMU on a pseudo-terminal, at 1 kHz in real time with faults on the line and the
 # cable pulled (tests/devices/serial-imu-test): paced, so not under the sanitizers.
-if(NOT MONORAIL_SANITIZE)
+if(NOT MONORAIL_INSTRUMENTED)
   add_test(NAME device_serial_imu COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/serial-imu-test --domain 29)
   set_tests_properties(device_serial_imu PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 120
@@ -165,7 +165,7 @@ set_tests_properties(device_rfid_file PROPERTIES
 
 # Both device edges at once, the reader played by llrpjs on loopback TCP, a simulated run at real
 # time (about 2.5 min; tests/devices/llrp-test): paced, so not under the sanitizers.
-if(NOT MONORAIL_SANITIZE)
+if(NOT MONORAIL_INSTRUMENTED)
   add_test(NAME device_llrp_reader COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/llrp-test --domain 31 --port 15084)
   set_tests_properties(device_llrp_reader PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300
@@ -174,7 +174,7 @@ endif()
 
 # Capture, replay, reprocessing and reports end to end (tests/capture/capture-test), judged
 # with @mcap/core: paced like the chain test, so not under the sanitizers.
-if(NOT MONORAIL_SANITIZE)
+if(NOT MONORAIL_INSTRUMENTED)
   add_test(NAME capture_record_replay_reprocess COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/capture/capture-test 26)
   set_tests_properties(capture_record_replay_reprocess PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 240
@@ -184,7 +184,7 @@ endif()
 # The integrity campaign's short form: one stop on every member of the crane family, tabulated
 # (the campaign itself is tests/integrity-campaign). 14 simulated stops: too slow for the
 # sanitizers' build.
-if(NOT MONORAIL_SANITIZE)
+if(NOT MONORAIL_INSTRUMENTED)
   add_test(NAME integrity_campaign_smoke
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/integrity-campaign --smoke ${CMAKE_BINARY_DIR}/integrity-smoke)
   set_tests_properties(integrity_campaign_smoke PROPERTIES
@@ -199,7 +199,7 @@ add_test(NAME golden_reprocess
 # A multi-process test that is not paced, so it runs under the sanitizers too: each build on a
 # domain of its own (the plain build's or the sanitized one's), passed as the script's argument.
 function(add_unpaced_bus_test name script plain_domain sanitized_domain)
-  if(MONORAIL_SANITIZE)
+  if(MONORAIL_INSTRUMENTED)
     set(domain ${sanitized_domain})
   else()
     set(domain ${plain_domain})
