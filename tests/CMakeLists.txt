@@ -157,10 +157,11 @@ if(NOT MONORAIL_INSTRUMENTED)
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 endif()
 
-# monorail-rfid publishing a file's reads, paced 20 times its time (tests/devices/rfid-file-test).
+# monorail-rfid publishing a file's reads, paced 20 times its time (tests/devices/rfid-file-test):
+# its times are the file's, not the wall clock's, so it runs beside the others.
 add_test(NAME device_rfid_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/rfid-file-test 33)
 set_tests_properties(device_rfid_file PROPERTIES
-  RUN_SERIAL TRUE TIMEOUT 120
+  TIMEOUT 120
   ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
 # Both device edges at once, the reader played by llrpjs on loopback TCP, a simulated run at real

@@ -15,6 +15,7 @@
 #include <dds/ddsrt/mh3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <optional>
@@ -73,12 +74,43 @@ namespace {
 
 struct RawSertype : ddsi_sertype {
   int key_strings = 0;
+  /// As RawSerdata's below: released when made, acquired when Cyclone frees it.
+  mutable std::atomic<std::uint32_t> released{0};
 };
+
+/// A sertype's fields, read by Cyclone's threads (its ops) or by a serdata being made: acquired
+/// before, released after, as the serdata's below.
+const RawSertype& readType(const ddsi_sertype* type) {
+  const auto& raw_type = *static_cast<const RawSertype*>(type);
+  static_cast<void>(raw_type.released.load(std::memory_order_acquire));
+  return raw_type;
+}
+void doneWithType(const ddsi_sertype* type) {
+  static_cast<const RawSertype*>(type)->released.fetch_add(1, std::memory_order_release);
+}
 
 struct RawSerdata : ddsi_serdata {
   std::vector<std::uint8_t> cdr;  ///< padded with zeros to a multiple of 4
   std::uint32_t size = 0;         ///< of the CDR, with its header
   std::vector<std::uint8_t> key;  ///< the key strings, big-endian CDR: the keyhash's input
+  /// Released when made and after each op's reads, acquired when freed: the hand-over that
+  /// Cyclone's reference count makes (its atomics, inside an uninstrumented libddsc) said in the
+  /// project's own code, where ThreadSanitizer sees it (tests/run --tsan): the last reference
+  /// may be dropped, and the serdata freed, in another of Cyclone's threads.
+  mutable std::atomic<std::uint32_t> released{0};
+};
+
+/// A serdata's fields, for one of its ops: released when the op is done with them.
+class Read {
+ public:
+  explicit Read(const ddsi_serdata* d) : data_(*static_cast<const RawSerdata*>(d)) {}
+  ~Read() { data_.released.fetch_add(1, std::memory_order_release); }
+  Read(const Read&) = delete;
+  Read& operator=(const Read&) = delete;
+  const RawSerdata* operator->() const { return &data_; }
+
+ private:
+  const RawSerdata& data_;
 };
 
 /// The key strings of `cdr` in big-endian CDR, or nothing where the bytes do not hold them.
@@ -122,12 +154,10 @@ RawSerdata* newSerdata(const ddsi_sertype* type, ddsi_serdata_kind kind,
   d->cdr.assign(cdr.begin(), cdr.end());
   d->cdr.resize((cdr.size() + 3) & ~std::size_t{3}, 0);
   d->key = std::move(key);
-  d->hash = ddsrt_mh3(d->key.data(), d->key.size(), type->serdata_basehash);
+  d->hash = ddsrt_mh3(d->key.data(), d->key.size(), readType(type).serdata_basehash);
+  doneWithType(type);
+  d->released.fetch_add(1, std::memory_order_release);
   return d;
-}
-
-const RawSerdata& raw(const ddsi_serdata* d) {
-  return *static_cast<const RawSerdata*>(d);
 }
 
 ddsi_serdata* fromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
@@ -147,8 +177,10 @@ ddsi_serdata* fromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt
 const ddsi_serdata_ops& rawSerdataOps() {
   static const ddsi_serdata_ops ops = [] {
     ddsi_serdata_ops o{};
-    o.eqkey = [](const ddsi_serdata* a, const ddsi_serdata* b) { return raw(a).key == raw(b).key; };
-    o.get_size = [](const ddsi_serdata* d) { return raw(d).size; };
+    o.eqkey = [](const ddsi_serdata* a, const ddsi_serdata* b) {
+      return Read(a)->key == Read(b)->key;
+    };
+    o.get_size = [](const ddsi_serdata* d) { return Read(d)->size; };
     // Write-only: nothing of this type is received.
     o.from_ser = [](const ddsi_sertype*, ddsi_serdata_kind, const nn_rdata*,
                     size_t) -> ddsi_serdata* { return nullptr; };
@@ -160,10 +192,11 @@ const ddsi_serdata_ops& rawSerdataOps() {
       return nullptr;
     };
     o.to_ser = [](const ddsi_serdata* d, size_t off, size_t sz, void* buf) {
-      std::memcpy(buf, raw(d).cdr.data() + off, sz);
+      std::memcpy(buf, Read(d)->cdr.data() + off, sz);
     };
     o.to_ser_ref = [](const ddsi_serdata* d, size_t off, size_t sz, ddsrt_iovec_t* ref) {
-      ref->iov_base = const_cast<std::uint8_t*>(raw(d).cdr.data() + off);
+      const Read from(d);  // released after the reference is taken, too
+      ref->iov_base = const_cast<std::uint8_t*>(from->cdr.data() + off);
       ref->iov_len = static_cast<ddsrt_iov_len_t>(sz);
       return ddsi_serdata_ref(d);
     };
@@ -171,22 +204,27 @@ const ddsi_serdata_ops& rawSerdataOps() {
     o.to_sample = [](const ddsi_serdata*, void*, void**, void*) { return false; };
     // The library keeps instances by an untyped copy of the key.
     o.to_untyped = [](const ddsi_serdata* d) -> ddsi_serdata* {
-      const RawSerdata& from = raw(d);
-      return newSerdata(from.type, SDK_KEY, {from.cdr.data(), from.size}, from.key);
+      const Read from(d);
+      return newSerdata(from->type, SDK_KEY, {from->cdr.data(), from->size}, from->key);
     };
     o.untyped_to_sample = [](const ddsi_sertype*, const ddsi_serdata*, void*, void**, void*) {
       return false;
     };
-    o.free = [](ddsi_serdata* d) { delete static_cast<RawSerdata*>(d); };
+    o.free = [](ddsi_serdata* d) {
+      auto* data = static_cast<RawSerdata*>(d);
+      static_cast<void>(data->released.load(std::memory_order_acquire));
+      delete data;
+    };
     o.print = [](const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t size) -> size_t {
       return static_cast<size_t>(
-          std::snprintf(buf, size, "(%u bytes of recorded CDR)", raw(d).size));
+          std::snprintf(buf, size, "(%u bytes of recorded CDR)", Read(d)->size));
     };
     // The XTypes keyhash: the MD5 of the big-endian key, since the key's bound exceeds 16 bytes.
     o.get_keyhash = [](const ddsi_serdata* d, ddsi_keyhash* buf, bool) {
       ddsrt_md5_state_t md5;
       ddsrt_md5_init(&md5);
-      ddsrt_md5_append(&md5, raw(d).key.data(), static_cast<uint32_t>(raw(d).key.size()));
+      const Read from(d);
+      ddsrt_md5_append(&md5, from->key.data(), static_cast<uint32_t>(from->key.size()));
       ddsrt_md5_finish(&md5, reinterpret_cast<ddsrt_md5_byte_t*>(buf->value));
     };
     return o;
@@ -199,8 +237,10 @@ const ddsi_sertype_ops& rawSertypeOps() {
     ddsi_sertype_ops o{};
     o.version = ddsi_sertype_v0;
     o.free = [](ddsi_sertype* type) {
+      auto* raw_type = static_cast<RawSertype*>(type);
+      static_cast<void>(raw_type->released.load(std::memory_order_acquire));
       ddsi_sertype_fini(type);
-      delete static_cast<RawSertype*>(type);
+      delete raw_type;
     };
     // No samples of this type are ever made: replay hands it bytes.
     o.zero_samples = [](const ddsi_sertype*, void*, size_t) {};
@@ -209,11 +249,15 @@ const ddsi_sertype_ops& rawSertypeOps() {
     };
     o.free_samples = [](const ddsi_sertype*, void**, size_t, dds_free_op_t) {};
     o.equal = [](const ddsi_sertype* a, const ddsi_sertype* b) {
-      return static_cast<const RawSertype*>(a)->key_strings ==
-             static_cast<const RawSertype*>(b)->key_strings;
+      const bool equal = readType(a).key_strings == readType(b).key_strings;
+      doneWithType(a);
+      doneWithType(b);
+      return equal;
     };
     o.hash = [](const ddsi_sertype* type) {
-      return static_cast<uint32_t>(static_cast<const RawSertype*>(type)->key_strings);
+      const auto hash = static_cast<uint32_t>(readType(type).key_strings);
+      doneWithType(type);
+      return hash;
     };
     return o;
   }();
@@ -229,6 +273,7 @@ RawTopic::RawTopic(const Participant& participant, const std::string& topic_name
   type->key_strings = key_strings;
   ddsi_sertype_init_flags(type, type_name.c_str(), &rawSertypeOps(), &rawSerdataOps(),
                           key_strings == 0 ? DDSI_SERTYPE_FLAG_TOPICKIND_NO_KEY : 0u);
+  type->released.fetch_add(1, std::memory_order_release);
   ddsi_sertype* registered = type;
   const dds_entity_t topic = dds_create_topic_sertype(participant.handle(), topic_name.c_str(),
                                                       &registered, qos, nullptr, nullptr);

@@ -9,6 +9,8 @@
 // the process's writers wait for.
 #include <dds/dds.h>
 
+#include <atomic>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -30,6 +32,13 @@ class DataListener {
   dds_entity_t reader_;
   std::function<void()> on_data_;
   std::function<void(const std::string&)> on_failure_;
+  // Cyclone hands the listener over under its entity's lock: set before the first call, and
+  // every call over before dds_set_listener(nullptr) returns. These two atomics say the same in
+  // the project's own code (release when handed over and after each call, acquire at each
+  // call and when taken back), where ThreadSanitizer, which cannot see inside Debian's
+  // uninstrumented libddsc, checks it (tests/run --tsan). Uncontended: a few ns a call.
+  std::atomic<bool> handed_over_{false};
+  std::atomic<std::uint64_t> calls_done_{0};
 };
 
 }  // namespace monorail::dds
