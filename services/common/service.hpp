@@ -171,6 +171,16 @@ void waitForReaders(const dds::Writer<T>& writer, const dds::WaitSet& stopping) 
   }
 }
 
+/// Waits until `until` or a shutdown signal, the heartbeat going on meanwhile: a device's
+/// acquisition backing off between tries to reach it.
+inline void waitBeating(std::chrono::steady_clock::time_point until, const dds::WaitSet& stopping,
+                        Status& status) {
+  while (!stopping.stopping() && std::chrono::steady_clock::now() < until) {
+    status.beat();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 void setUpLogging(const std::string& service, const std::string& level);
 
 }  // namespace monorail::service

@@ -242,11 +242,7 @@ class SerialAcquisition {
   /// again, so that an absent device, or one that opens and fails at once, costs little and a
   /// returning one is soon read. The heartbeat goes on meanwhile.
   void backOff(const dds::WaitSet& stopping) {
-    const auto until = std::chrono::steady_clock::now() + back_off_;
-    while (!stopping.stopping() && std::chrono::steady_clock::now() < until) {
-      status_.beat();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    service::waitBeating(std::chrono::steady_clock::now() + back_off_, stopping, status_);
     back_off_ = std::min(back_off_ * 2, std::chrono::milliseconds(2000));
   }
 

@@ -107,10 +107,7 @@ class LlrpAcquisition {
 
   /// One try, once the back-off since the last failure has passed.
   bool connect(const dds::WaitSet& stopping) {
-    while (!stopping.stopping() && std::chrono::steady_clock::now() < next_attempt_) {
-      status_.beat();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    service::waitBeating(next_attempt_, stopping, status_);
     if (stopping.stopping()) return false;
     auto connection = adapters::TcpConnection::connect(host_, port_, /*timeout_ms=*/2000);
     if (!connection) {
