@@ -86,7 +86,7 @@ gtest_discover_tests(dds_adapter_tests DISCOVERY_MODE PRE_TEST PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
 # The services' nodes (SINS, fusion, advisor) in one process, without DDS.
-add_executable(nodes_tests nodes/nodes_test.cpp nodes/outbox_test.cpp)
+add_executable(nodes_tests nodes/nodes_test.cpp nodes/outbox_test.cpp nodes/checkpoint_test.cpp)
 target_link_libraries(nodes_tests PRIVATE monorail_nodes monorail_simulation GTest::gtest_main)
 gtest_discover_tests(nodes_tests DISCOVERY_MODE PRE_TEST)
 
@@ -121,10 +121,18 @@ target_link_libraries(monorail-probe PRIVATE monorail_service monorail_devices)
 # against the wall clock and need both cores. Not under the sanitizers, which slow the chain
 # below the pace of its simulated clock.
 if(NOT MONORAIL_INSTRUMENTED)
-  add_test(NAME dds_sins_killed_and_restarted COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/restart-test 22)
-  set_tests_properties(dds_sins_killed_and_restarted PROPERTIES
-    RUN_SERIAL TRUE TIMEOUT 180
-    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  # Each navigation service killed once at a random moment and restarted: the restart
+  # campaign's short form (tests/restart-campaign runs 20 of each).
+  foreach(killed sins:22 fusion:35 advisor:36)
+    string(REPLACE ":" ";" killed ${killed})
+    list(GET killed 0 service)
+    list(GET killed 1 domain)
+    add_test(NAME dds_${service}_killed_and_restarted
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/restart-test --kill ${service} --domain ${domain})
+    set_tests_properties(dds_${service}_killed_and_restarted PROPERTIES
+      RUN_SERIAL TRUE TIMEOUT 180
+      ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  endforeach()
   add_test(NAME dds_two_cranes_chain COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/chain-test 17)
   set_tests_properties(dds_two_cranes_chain PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300
@@ -176,6 +184,10 @@ endif()
 # Capture, replay, reprocessing and reports end to end (tests/capture/capture-test), judged
 # with @mcap/core: paced like the chain test, so not under the sanitizers.
 if(NOT MONORAIL_INSTRUMENTED)
+  add_test(NAME capture_started_midrun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/capture/midrun-test 34)
+  set_tests_properties(capture_started_midrun PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 180
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
   add_test(NAME capture_record_replay_reprocess COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/capture/capture-test 26)
   set_tests_properties(capture_record_replay_reprocess PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 240
@@ -224,7 +236,7 @@ set_tests_properties(dds_services_refuse_bad_configuration PROPERTIES
 # Fuzz targets of the decoders of outside input (tests/fuzz/): with MONORAIL_FUZZ, libFuzzer's
 # binaries that tests/fuzz/run drives; in the suite, each target given its corpus once.
 set(fuzz_targets csv_readers track_files crane_config scenario_files mcap_reader cdr_decoders
-                 imu_device llrp_messages)
+                 imu_device llrp_messages checkpoint_file)
 set(fuzz_csv_readers_libraries monorail_adapters)
 set(fuzz_track_files_libraries monorail_adapters)
 set(fuzz_crane_config_libraries monorail_service)
@@ -233,6 +245,7 @@ set(fuzz_mcap_reader_libraries monorail_mcap)
 set(fuzz_cdr_decoders_libraries monorail_dds)
 set(fuzz_imu_device_libraries monorail_devices)
 set(fuzz_llrp_messages_libraries monorail_devices)
+set(fuzz_checkpoint_file_libraries monorail_service)
 foreach(target ${fuzz_targets})
   if(MONORAIL_FUZZ)
     add_executable(fuzz_${target} fuzz/${target}.cpp)

@@ -87,19 +87,25 @@ Result<std::optional<InertialOutput>> InertialNavigator::align(const ImuSample& 
   return std::optional<InertialOutput>{InertialOutput{aligned.value(), std::nullopt}};
 }
 
+void InertialNavigator::emplaceStrapdown(const EarthNavState& initial) {
+  if (config_.compensation == TrackNavigatorConfig::Compensation::kInterpolated) {
+    strapdown_.emplace(InterpolatedCompensation{config_.lookahead}, initial, calibration_);
+  } else {
+    strapdown_.emplace(config_.subsamples, initial, calibration_);
+  }
+}
+
 void InertialNavigator::startStrapdown(const AlignmentResult& aligned) {
   calibration_ = aligned.estimated_biases;
   last_update_ns_ = aligned.state.t_ns;
   const std::span<const ImuSample> used(alignment_window_.data(), aligned.samples_used);
+  emplaceStrapdown(aligned.state);
   if (config_.compensation == TrackNavigatorConfig::Compensation::kInterpolated) {
     // The end of the window is the interpolation's context for the first samples after it.
-    strapdown_.emplace(InterpolatedCompensation{config_.lookahead}, aligned.state, calibration_);
     const std::size_t context = std::min<std::size_t>(used.size(), config_.lookahead);
     for (const ImuSample& sample : used.last(context)) {
       strapdown_->addHistory(sample, secondsFromNanoseconds(sample_period_ns_));
     }
-  } else {
-    strapdown_.emplace(config_.subsamples, aligned.state, calibration_);
   }
   // Samples of the window the alignment's updates left over (fewer than N) come next.
   queue_.insert(queue_.begin(), alignment_window_.begin() + aligned.samples_used,

@@ -51,6 +51,24 @@ TrackFusion::TrackFusion(const TrackMap& map, const TrackNavigatorConfig& config
       passes_(map, config.pass),
       odometer_(config.odometer) {}
 
+void TrackFusion::emplaceFilter(const ErrorMatrix& covariance) {
+  TrackFilterNoise noise;
+  noise.angle_random_walk = imu_.angle_random_walk * imu_.angle_random_walk;
+  noise.velocity_random_walk = imu_.velocity_random_walk * imu_.velocity_random_walk;
+  noise.gyro_bias_walk = imu_.gyroBiasWalk();
+  noise.accel_bias_walk = imu_.accelBiasWalk();
+  // The wheel is the wheel, whatever the strapdown did: a restart keeps what the tags and the
+  // IMU taught of it.
+  const OdometerConfig& wheel = config_.odometer;
+  const Eigen::Matrix2d odometer =
+      filter_ ? filter_->odometerCovariance()
+              : Eigen::Vector2d(wheel.scale_sigma * wheel.scale_sigma,
+                                wheel.creep_sigma_per_mps2 * wheel.creep_sigma_per_mps2)
+                    .asDiagonal()
+                    .toDenseMatrix();
+  filter_.emplace(covariance, noise, odometer);
+}
+
 NavigationCorrection TrackFusion::start(const AlignmentResult& alignment, double chainage_m,
                                         double sigma_m) {
   const Eigen::Matrix3d rail = map_.railFrame(chainage_m);
@@ -66,21 +84,7 @@ NavigationCorrection TrackFusion::start(const AlignmentResult& alignment, double
                                        config_.vertical_sigma_m);
   p0.block<3, 3>(kPosition, kPosition) =
       rail * position_sigma.array().square().matrix().asDiagonal() * rail.transpose();
-  TrackFilterNoise noise;
-  noise.angle_random_walk = imu_.angle_random_walk * imu_.angle_random_walk;
-  noise.velocity_random_walk = imu_.velocity_random_walk * imu_.velocity_random_walk;
-  noise.gyro_bias_walk = imu_.gyroBiasWalk();
-  noise.accel_bias_walk = imu_.accelBiasWalk();
-  // The wheel is the wheel, whatever the strapdown did: a restart keeps what the tags and the
-  // IMU taught of it.
-  const OdometerConfig& wheel = config_.odometer;
-  const Eigen::Matrix2d odometer =
-      filter_ ? filter_->odometerCovariance()
-              : Eigen::Vector2d(wheel.scale_sigma * wheel.scale_sigma,
-                                wheel.creep_sigma_per_mps2 * wheel.creep_sigma_per_mps2)
-                    .asDiagonal()
-                    .toDenseMatrix();
-  filter_.emplace(p0, noise, odometer);
+  emplaceFilter(p0);
   last_chainage_m_ = chainage_m;
   calibration_ = alignment.estimated_biases;
   last_constraint_ns_ = state.t_ns;

@@ -13,17 +13,21 @@ navigation::Result<SinsSettings> readSinsSettings(const Config& config,
   settings.correction_timeout_s = s.number("correction_timeout_s", 5.0, 0.001, 60.0);
   settings.node.max_bridged_samples =
       static_cast<int>(s.integer("max_bridged_samples", 20, 0, 1000));
+  settings.checkpoint_file = config.resolve(s.text("checkpoint_file", ""));
+  settings.node.fingerprint = navigationFingerprint(config);
   if (auto done = s.finish(); !done) return done.error();
   return settings;
 }
 
-navigation::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
-                                                                 const std::string& crane_id) {
+navigation::Result<FusionSettings> readFusionSettings(const Config& config,
+                                                      const std::string& crane_id) {
   auto navigation = readNavigationSettings(config);
   if (!navigation) return navigation.error();
-  nodes::FusionNodeSettings settings{crane_id, navigation.value().navigator};
+  FusionSettings settings{{crane_id, navigation.value().navigator}, {}};
   Section s = config.section("fusion");
-  settings.restart_sigma_m = s.number("restart_chainage_sigma_m", 10.0, 0.01, 1000.0);
+  settings.node.restart_sigma_m = s.number("restart_chainage_sigma_m", 10.0, 0.01, 1000.0);
+  settings.checkpoint_file = config.resolve(s.text("checkpoint_file", ""));
+  settings.node.fingerprint = navigationFingerprint(config);
   if (auto done = s.finish(); !done) return done.error();
   return settings;
 }

@@ -11,6 +11,11 @@ namespace monorail::service {
 struct SinsSettings {
   nodes::SinsNodeSettings node;
   double correction_timeout_s = 5.0;  ///< wall: how long an update waits for the fusion, s
+  std::string checkpoint_file;        ///< empty: none
+};
+struct FusionSettings {
+  nodes::FusionNodeSettings node;
+  std::string checkpoint_file;  ///< empty: none
 };
 struct AdvisorSettings {
   nodes::AdvisorNodeSettings node;
@@ -21,8 +26,8 @@ struct AdvisorSettings {
 navigation::Result<SinsSettings> readSinsSettings(const Config& config,
                                                   const std::string& crane_id);
 /// [navigation] and [fusion].
-navigation::Result<nodes::FusionNodeSettings> readFusionSettings(const Config& config,
-                                                                 const std::string& crane_id);
+navigation::Result<FusionSettings> readFusionSettings(const Config& config,
+                                                      const std::string& crane_id);
 /// [advisor].
 navigation::Result<AdvisorSettings> readAdvisorSettings(const Config& config,
                                                         const std::string& crane_id);

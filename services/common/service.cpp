@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <utility>
 
@@ -184,6 +185,43 @@ Section Config::section(const std::string& name) const {
 std::string Config::resolve(const std::string& path) const {
   if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
   return (std::filesystem::path(path_).parent_path() / path).lexically_normal().string();
+}
+
+namespace {
+
+/// FNV-1a, 64 bits: a checksum of the configuration, not a defence against forgery.
+void fold(std::uint64_t& hash, std::string_view bytes) {
+  for (const char c : bytes) {
+    hash ^= static_cast<std::uint8_t>(c);
+    hash *= 0x100000001b3ULL;
+  }
+}
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+}  // namespace
+
+std::uint64_t navigationFingerprint(const Config& config) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const char* name : {"navigation", "imu", "drive", "sins", "fusion"}) {
+    const toml::table* section = config.document_->section(name);
+    toml::table values = section == nullptr ? toml::table{} : *section;
+    for (const char* key : {"track_csv", "tags_csv", "checkpoint_file", "correction_timeout_s"})
+      values.erase(key);
+    std::ostringstream text;
+    text << name << '\n' << toml::toml_formatter(values, toml::format_flags::none) << '\n';
+    fold(hash, text.str());
+  }
+  Section navigation = config.section("navigation");
+  for (const char* file : {"track_csv", "tags_csv"}) {
+    fold(hash, fileBytes(config.resolve(navigation.text(file, ""))));
+  }
+  return hash;
 }
 
 std::string Config::text() const {

@@ -55,6 +55,9 @@ class Section {
   std::optional<std::string> error_;
 };
 
+class Config;
+std::uint64_t navigationFingerprint(const Config& config);
+
 class Config {
  public:
   static navigation::Result<Config> load(const std::string& path);
@@ -65,6 +68,7 @@ class Config {
   const std::string& path() const { return path_; }
 
  private:
+  friend std::uint64_t navigationFingerprint(const Config& config);
   std::string path_;
   std::shared_ptr<const TomlDocument> document_;
 };
@@ -91,6 +95,11 @@ struct NavigationSettings {
 /// With the [imu] section, the IMU's datasheet: `grade` (paper-fog, the default, or
 /// tactical-mems) picks a unit, and each field given replaces its figure.
 navigation::Result<NavigationSettings> readNavigationSettings(const Config& config);
+/// What the navigation's state depends on, as one number a checkpoint carries: the sections
+/// [navigation], [imu], [drive], [sins] and [fusion] as values (comments, spacing and the
+/// order of keys aside), without the keys that do not shape the state (the files' paths, the
+/// checkpoints' own, wall-clock timeouts), and the track's and tags' files byte for byte.
+std::uint64_t navigationFingerprint(const Config& config);
 /// The coning and sculling compensation by its name in a configuration or on a command line.
 navigation::Result<navigation::TrackNavigatorConfig::Compensation> compensationNamed(
     const std::string& name);

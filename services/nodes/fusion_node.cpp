@@ -5,12 +5,14 @@
 #include <algorithm>
 
 #include "monorail/adapters/dds/convert.hpp"
+#include "monorail/navigation/state_archive.hpp"
 
 namespace monorail::nodes {
 
 FusionNode::FusionNode(const FusionNodeSettings& settings, const navigation::TrackMap& map,
                        Report& report, FusionOutputs outputs)
     : settings_(settings),
+      map_(map),
       fusion_(map, settings.navigator),
       report_(report),
       outputs_(std::move(outputs)) {}
@@ -23,12 +25,14 @@ void FusionNode::onRead(const monorail_RfidRead& read) {
   // A crane has a reader or two: the numbers of more than 16 are not followed, so that a
   // stream of made-up reader ids cannot grow the map.
   constexpr std::size_t kFollowedReaders = 16;
-  auto reader = read_sequence_.find(read.reader_id);
-  if (reader == read_sequence_.end() && read_sequence_.size() < kFollowedReaders) {
-    reader = read_sequence_.emplace(read.reader_id, 0).first;
+  auto reader = reads_.find(read.reader_id);
+  if (reader == reads_.end() && reads_.size() < kFollowedReaders) {
+    reader = reads_.emplace(read.reader_id, SourceMark{}).first;
   }
-  if (reader != read_sequence_.end())
-    followSequence("RfidRead", read.sequence_number, reader->second);
+  if (reader != reads_.end()) {
+    if (reader->second.repeats(read.sequence_number, read.t_ns)) return;
+    followSequence("RfidRead", read.sequence_number, read.t_ns, reader->second);
+  }
   fusion_.addRead(converted.value());
 }
 
@@ -37,26 +41,29 @@ void FusionNode::onDrive(const monorail_DriveState& drive) {
   ++report_.samples_in;
   auto converted = dds::fromDds(drive);
   if (!converted) return report_.rejected(converted.error().message);
-  followSequence("DriveState", drive.sequence_number, drive_sequence_);
+  if (drive_.repeats(drive.sequence_number, drive.t_ns)) return;
+  followSequence("DriveState", drive.sequence_number, drive.t_ns, drive_);
   fusion_.addDrive(converted.value());
 }
 
 // Reads and drive states are taken whenever they come, so a number below the last is a new run
 // of the source (or a repeat), not an error; only a skipped number means samples never came.
 // Followed after the sample passed its checks: a garbage number counts nothing.
-void FusionNode::followSequence(const char* topic, std::uint64_t sequence, std::uint64_t& last) {
-  if (last != 0 && sequence > last + 1) {
-    report_.lost(sequence - last - 1, std::string(topic) + " crane '" + settings_.crane_id +
-                                          "': sequence " + std::to_string(sequence) + " after " +
-                                          std::to_string(last));
+void FusionNode::followSequence(const char* topic, std::uint64_t sequence, std::int64_t t_ns,
+                                SourceMark& last) {
+  if (last.sequence != 0 && sequence > last.sequence + 1) {
+    report_.lost(sequence - last.sequence - 1,
+                 std::string(topic) + " crane '" + settings_.crane_id + "': sequence " +
+                     std::to_string(sequence) + " after " + std::to_string(last.sequence));
   }
-  last = sequence;
+  last = {sequence, t_ns};
 }
 
 void FusionNode::onState(const monorail_NavState& state) {
   if (std::string(state.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
   if (state.mode == monorail_NAV_ALIGNING) return;
+  if (resuming_ && !continuesCheckpoint(state)) return;
   auto output = dds::fromDds(state);
   if (!output) return report_.rejected(output.error().message);
   if (output.value().alignment) return start(state, *output.value().alignment);
@@ -66,6 +73,7 @@ void FusionNode::onState(const monorail_NavState& state) {
                             std::to_string(state.sequence_number) +
                             ": an update of a run whose alignment was not seen");
   }
+  if (state.sequence_number <= sequence_ && answerAgain(state)) return;
   if (state.sequence_number != sequence_ + 1) {
     report_.samples_lost +=
         state.sequence_number > sequence_ + 1 ? state.sequence_number - sequence_ - 1 : 0;
@@ -78,6 +86,65 @@ void FusionNode::onState(const monorail_NavState& state) {
   publishPose(state);
   publishFixes();
   noteOdometer();
+  if (clock_.due(run_id_, state.t_ns)) takeCheckpoint(state.t_ns);
+}
+
+// The SINS restarted from a checkpoint before this fusion's last update computes the same
+// updates again, bit for bit: they get the corrections they got before, and the fusion's
+// state, which is past them, is left alone.
+bool FusionNode::answerAgain(const monorail_NavState& state) {
+  for (const monorail_NavCorrection& sent : sent_) {
+    if (sent.sequence_number != state.sequence_number) continue;
+    if (sent.t_ns != state.t_ns) return false;
+    outputs_.correction(sent);
+    return true;
+  }
+  return false;
+}
+
+// Taken up, a checkpoint is handed the SINS's writer's history: the updates it holds already
+// are skipped. The first after it must follow it; else the crane went on unseen, further than
+// the state can tell, and the fusion starts afresh.
+bool FusionNode::continuesCheckpoint(const monorail_NavState& state) {
+  const bool same_run = state.run_id == run_id_;
+  if (same_run && state.sequence_number <= sequence_) return false;
+  resuming_ = false;
+  if (same_run && state.sequence_number == sequence_ + 1) return true;
+  report_.error("NavState run " + std::to_string(state.run_id) + " update " +
+                std::to_string(state.sequence_number) + " does not follow the checkpoint (run " +
+                std::to_string(run_id_) + " update " + std::to_string(sequence_) +
+                "): starting afresh");
+  Report ignored;
+  FusionNode fresh(settings_, map_, ignored, {});
+  std::vector<std::uint8_t> bytes;
+  navigation::StateWriter writer(bytes);
+  fresh.archive(writer);
+  navigation::StateReader reader(bytes.data(), bytes.size());
+  archive(reader);
+  return true;
+}
+
+void FusionNode::takeCheckpoint(std::int64_t t_ns) {
+  if (!checkpoint_) return;
+  checkpoint_(checkpointOf(*this, {CheckpointKind::kFusion,
+                                   settings_.crane_id,
+                                   settings_.fingerprint,
+                                   run_id_,
+                                   sequence_,
+                                   t_ns,
+                                   {}}));
+}
+
+navigation::Result<navigation::Success> FusionNode::restore(const Checkpoint& checkpoint) {
+  auto fits =
+      checkFits(checkpoint, CheckpointKind::kFusion, settings_.crane_id, settings_.fingerprint);
+  if (!fits) return fits;
+  Report scratch_report;
+  FusionNode scratch(settings_, map_, scratch_report, {});
+  if (auto read = readStateInto(scratch, *this, checkpoint, "the fusion's"); !read) return read;
+  sent_.clear();
+  resuming_ = true;
+  return navigation::Success{};
 }
 
 void FusionNode::noteOdometer() {
@@ -110,13 +177,17 @@ void FusionNode::start(const monorail_NavState& state,
   sequence_ = state.sequence_number;
   spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_, chainage,
                sigma);
+  sent_.clear();
   send(fusion_.start(alignment, chainage, sigma));
   publishPose(state);
+  if (clock_.due(run_id_, state.t_ns)) takeCheckpoint(state.t_ns);
 }
 
 void FusionNode::send(const navigation::NavigationCorrection& correction) {
   monorail_NavCorrection sample;
   dds::toDds(settings_.crane_id, run_id_, sequence_, correction, sample);
+  sent_.push_back(sample);
+  if (sent_.size() > kSentKept) sent_.pop_front();
   outputs_.correction(sample);
 }
 

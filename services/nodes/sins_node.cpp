@@ -9,12 +9,14 @@
 #include <utility>
 
 #include "monorail/adapters/dds/convert.hpp"
+#include "monorail/navigation/state_archive.hpp"
 
 namespace monorail::nodes {
 
 SinsNode::SinsNode(const SinsNodeSettings& settings, const navigation::TrackMap& map,
                    Report& report, Publish publish, Answer answer)
     : settings_(settings),
+      map_(map),
       stand_(map.position(settings.navigator.init_chainage_m, 0.0, -settings.navigator.hang_m)),
       rail_yaw_rad_(map.yaw_rad(settings.navigator.init_chainage_m)),
       report_(report),
@@ -28,6 +30,7 @@ void SinsNode::restart() {
   checker_ = navigation::ImuSampleChecker();
   run_id_ = 0;
   sequence_ = 0;
+  corrected_through_ = 0;
   last_aligning_ns_ = 0;
   alignment_logged_ns_ = 0;
 }
@@ -35,6 +38,7 @@ void SinsNode::restart() {
 void SinsNode::onBatch(const monorail_ImuBatch& batch) {
   if (std::string(batch.crane_id) != settings_.crane_id) return;
   ++report_.samples_in;
+  if (integratedBeforeRestore(batch)) return;
   if (!acceptSequence(batch.sequence_number)) return;
   // The device says its numbers are not measurements: they are left out, and the next good
   // sample then comes after a gap, bridged or starting a new alignment as any gap does.
@@ -49,6 +53,18 @@ void SinsNode::onBatch(const monorail_ImuBatch& batch) {
   for (const navigation::ImuSample& sample : samples.value())
     onSample(sample, batch.sequence_number);
   process();
+}
+
+// A restored SINS may be sent again what its state already holds (the IMU writer's history,
+// a capture's batches before the checkpoint): a number up to the checkpoint's, ending no later
+// than its last sample. A restarted source numbers from 1 again, but its samples come later.
+bool SinsNode::integratedBeforeRestore(const monorail_ImuBatch& batch) {
+  if (!resuming_) return false;
+  const bool integrated =
+      batch.sequence_number <= batch_sequence_ && batch.samples._length > 0 &&
+      batch.samples._buffer[batch.samples._length - 1].t_ns <= last_sample_.t_ns;
+  resuming_ = integrated;
+  return integrated;
 }
 
 /// Judges a batch's sequence number: a duplicate is skipped, a gap counted (the samples' times
@@ -127,6 +143,7 @@ void SinsNode::process() {
     ++sequence_;
     publish(*output.value());
     answer_(sequence_);
+    if (clock_.due(run_id_, published_t_ns_)) takeCheckpoint(published_t_ns_);
   }
   if (!navigator_->aligned() && last_sample_.t_ns - last_aligning_ns_ >= 1'000'000'000) {
     last_aligning_ns_ = last_sample_.t_ns;
@@ -156,12 +173,40 @@ void SinsNode::publish(const navigation::InertialOutput& output) {
   monorail_NavState state;
   dds::toDds(settings_.crane_id, run_id_, sequence_, navigator_->samplePeriod_ns(), output,
              navigator_->calibration(), covariance_storage_, state);
+  published_t_ns_ = state.t_ns;
   remember(sequence_, output.alignment ? output.alignment->state : output.update->state);
   publish_(state);
 }
 
+void SinsNode::takeCheckpoint(std::int64_t t_ns) {
+  if (!checkpoint_) return;
+  checkpoint_(checkpointOf(*this, {CheckpointKind::kSins,
+                                   settings_.crane_id,
+                                   settings_.fingerprint,
+                                   run_id_,
+                                   sequence_,
+                                   t_ns,
+                                   {}}));
+}
+
+navigation::Result<navigation::Success> SinsNode::restore(const Checkpoint& checkpoint) {
+  auto fits =
+      checkFits(checkpoint, CheckpointKind::kSins, settings_.crane_id, settings_.fingerprint);
+  if (!fits) return fits;
+  Report scratch_report;
+  SinsNode scratch(
+      settings_, map_, scratch_report, [](const monorail_NavState&) {}, [](std::uint64_t) {});
+  if (auto read = readStateInto(scratch, *this, checkpoint, "the SINS's"); !read) return read;
+  published_.clear();
+  resuming_ = true;
+  return navigation::Success{};
+}
+
 SinsNode::Taken SinsNode::takeCorrection(const monorail_NavCorrection& c, std::uint64_t awaited) {
-  if (std::string(c.crane_id) != settings_.crane_id || c.run_id != run_id_) {
+  // A correction taken already comes again when a restarted fusion answers the updates from
+  // its checkpoint on: it changes nothing.
+  if (std::string(c.crane_id) != settings_.crane_id || c.run_id != run_id_ ||
+      c.sequence_number <= corrected_through_) {
     return Taken::kIgnored;
   }
   auto correction = dds::fromDds(c);
@@ -172,6 +217,7 @@ SinsNode::Taken SinsNode::takeCorrection(const monorail_NavCorrection& c, std::u
   navigation::ImuCalibration calibration = navigator_->calibration();
   calibration.gyro.bias = correction.value().calibration.gyro.bias;
   calibration.accel.bias = correction.value().calibration.accel.bias;
+  corrected_through_ = c.sequence_number;
   if (c.sequence_number == awaited) {
     navigator_->correct(correction.value().state, calibration);
     return Taken::kAnswered;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint.hpp"
 #include "monorail.h"
 #include "monorail/navigation/imu_sample_checker.hpp"
 #include "monorail/navigation/inertial_navigator.hpp"
@@ -20,7 +21,8 @@ namespace monorail::nodes {
 struct SinsNodeSettings {
   std::string crane_id;
   navigation::TrackNavigatorConfig navigator;
-  int max_bridged_samples = 20;  ///< a longer gap starts a new alignment
+  int max_bridged_samples = 20;   ///< a longer gap starts a new alignment
+  std::uint64_t fingerprint = 0;  ///< of the configuration and survey, for checkpoints
 };
 
 class SinsNode {
@@ -44,7 +46,27 @@ class SinsNode {
   /// Changes each time the SINS starts or aligns anew.
   std::uint64_t runId() const { return run_id_; }
 
+  /// Called with a checkpoint after the correction of each update that CheckpointClock names,
+  /// while navigating.
+  void onCheckpoint(std::function<void(const Checkpoint&)> sink) { checkpoint_ = std::move(sink); }
+  /// Takes up the state of a checkpoint of this crane and configuration: the batches it
+  /// integrated, when they come again (a writer's history), are then skipped, and the SINS
+  /// goes on from the next one as if it had never stopped. Refused whole, with the reason,
+  /// when it does not fit or does not read.
+  navigation::Result<navigation::Success> restore(const Checkpoint& checkpoint);
+
+  /// The state a checkpoint holds. Not in it: the updates remembered for corrections that come
+  /// late (a correction of an update before the checkpoint is refused as too late).
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(*navigator_, checker_, last_sample_, late_corrections_, run_id_, sequence_, batch_sequence_,
+      corrected_through_, last_aligning_ns_, alignment_logged_ns_, clock_);
+  }
+
  private:
+  /// Whether a batch is one the state restored already integrated, sent again.
+  bool integratedBeforeRestore(const monorail_ImuBatch& batch);
+  void takeCheckpoint(std::int64_t t_ns);
   void restart();
   bool acceptSequence(std::uint64_t sequence);
   void onSample(const navigation::ImuSample& sample, std::uint64_t sequence);
@@ -59,6 +81,7 @@ class SinsNode {
   static constexpr std::size_t kRemembered = 4096;  ///< updates: tens of seconds
 
   SinsNodeSettings settings_;
+  const navigation::TrackMap& map_;
   navigation::Geodetic stand_;
   double rail_yaw_rad_;
   Report& report_;
@@ -73,6 +96,11 @@ class SinsNode {
   std::uint64_t run_id_ = 0;
   std::uint64_t sequence_ = 0;
   std::uint64_t batch_sequence_ = 0;
+  std::uint64_t corrected_through_ = 0;  ///< the last update whose correction was taken
+  std::int64_t published_t_ns_ = 0;      ///< of the last update published
+  CheckpointClock clock_;
+  std::function<void(const Checkpoint&)> checkpoint_;
+  bool resuming_ = false;  ///< restored, and no batch after the checkpoint's taken yet
   std::int64_t last_aligning_ns_ = 0;
   std::int64_t alignment_logged_ns_ = 0;  ///< sensor time of the last alignment progress logged
 };

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 
+#include "../common/checkpoints.hpp"
 #include "../common/node_settings.hpp"
 #include "../common/outbox.hpp"
 #include "../common/startup.hpp"
@@ -18,23 +19,26 @@ namespace {
 /// The FusionNode on DDS.
 class Fusion {
  public:
-  Fusion(const nodes::FusionNodeSettings& settings, const navigation::TrackMap& map,
+  Fusion(const service::FusionSettings& settings, const navigation::TrackMap& map,
          dds::Participant& participant)
-      : crane_id_(settings.crane_id),
+      : crane_id_(settings.node.crane_id),
         states_(participant, crane_id_),
         reads_(participant, crane_id_),
         drive_(participant, crane_id_),
         corrections_(participant, crane_id_, dds::WriteWait::kNever),
         poses_(participant, crane_id_, dds::WriteWait::kNever),
         fixes_(participant, crane_id_, dds::WriteWait::kNever),
-        status_(participant, "monorail-rfid-fusion", settings.crane_id),
+        status_(participant, "monorail-rfid-fusion", settings.node.crane_id),
         correction_box_(corrections_, status_, [this] { wakeService(); }),
         pose_box_(poses_, status_, [this] { wakeService(); }),
         fix_box_(fixes_, status_, [this] { wakeService(); }),
-        node_(settings, map, status_,
+        node_(settings.node, map, status_,
               {[this](const monorail_NavCorrection& c) { correction_box_.send(c); },
                [this](const monorail_FusedPose& p) { pose_box_.send(p); },
-               [this](const monorail_RailFix& f) { fix_box_.send(f); }}) {
+               [this](const monorail_RailFix& f) { fix_box_.send(f); }}),
+        checkpoints_(participant, crane_id_, "monorail-rfid-fusion", settings.checkpoint_file,
+                     status_) {
+    checkpoints_.serve(node_);
     service::listenGuarded(state_listener_, states_.handle(), guard_, status_, "NavStates",
                            [this] { onWake(); });
   }
@@ -92,6 +96,7 @@ class Fusion {
   service::Outbox<dds::Writer<monorail_FusedPose>> pose_box_;
   service::Outbox<dds::Writer<monorail_RailFix>> fix_box_;
   nodes::FusionNode node_;
+  service::CheckpointKeeper checkpoints_;
   std::mutex guard_;  ///< the node and the status, between the listener and the service's thread
   dds::WaitSet* waitset_ = nullptr;
   /// Last: it goes first, before what its callback uses.

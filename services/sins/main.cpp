@@ -5,6 +5,7 @@
 #include <chrono>
 #include <mutex>
 
+#include "../common/checkpoints.hpp"
 #include "../common/node_settings.hpp"
 #include "../common/startup.hpp"
 
@@ -26,8 +27,11 @@ class Sins {
         node_(
             settings.node, map, status_,
             [this](const monorail_NavState& state) { status_.send(states_, state); },
-            [this](std::uint64_t sequence) { answer(sequence); }) {
+            [this](std::uint64_t sequence) { answer(sequence); }),
+        checkpoints_(participant, settings.node.crane_id, "monorail-sins", settings.checkpoint_file,
+                     status_) {
     correction_wait_.attach(corrections_.handle());
+    checkpoints_.serve(node_);
   }
 
   /// Batches and their reader's statuses wake the service's thread.
@@ -44,9 +48,11 @@ class Sins {
   }
 
  private:
-  /// Waits for the correction of update `sequence` while a fusion is matched and alive; after
-  /// one that did not come in time, goes on uncorrected until the fusion answers again (a new
-  /// run waits again). A correction that comes late is taken as a change of the state now.
+  /// Waits for the correction of update `sequence` while a fusion is matched and alive, or,
+  /// once one was, for it to come back (restarted, it takes up its checkpoint and answers);
+  /// after one that did not come in time, goes on uncorrected until the fusion answers again
+  /// (a new run waits again). A correction that comes late is taken as a change of the state
+  /// now.
   void answer(std::uint64_t sequence) {
     if (node_.runId() != answering_run_) {
       answering_run_ = node_.runId();
@@ -66,7 +72,8 @@ class Sins {
       });
       const bool fusion_there =
           correction_status_.matched_endpoints > 0 && correction_status_.alive_writers > 0;
-      if (answered || !fusion_answers_ || !fusion_there) return;
+      fusion_seen_ = fusion_seen_ || fusion_there;
+      if (answered || !fusion_answers_ || !fusion_seen_) return;
       const auto left = deadline - std::chrono::steady_clock::now();
       if (left <= std::chrono::nanoseconds(0)) {
         status_.error("no NavCorrection for update " + std::to_string(sequence) + " within " +
@@ -89,6 +96,8 @@ class Sins {
   dds::StatusCounts correction_status_;  ///< of the corrections reader: is a fusion there
   std::uint64_t answering_run_ = 0;
   bool fusion_answers_ = true;
+  bool fusion_seen_ = false;  ///< a fusion was there: one gone is waited for, as restarting
+  service::CheckpointKeeper checkpoints_;
   std::mutex guard_;
 };
 

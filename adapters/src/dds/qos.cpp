@@ -7,9 +7,24 @@ namespace {
 struct TopicQos {
   int history_depth;  ///< 0: keep all, and a writer waits for a slow reader rather than drop
   bool transient_local;
+  /// A transient-local writer's history for readers that join late: with keep all, its last
+  /// this many samples; 0 with keep last (the history itself).
+  int late_joiner_depth;
   dds_duration_t deadline;  ///< DDS_INFINITY: none
   dds_duration_t lease;     ///< of automatic liveliness; DDS_INFINITY: none
 };
+
+/// What the navigation's inputs keep for a SINS or fusion restarting from its checkpoint:
+/// 2000 samples (at 100 Hz, 200 s of batches of 10, 20 s of updates), over the 1 s between
+/// checkpoints and a restart's few seconds.
+constexpr int kRestartHistory = 2000;
+
+/// The fusion's corrections: the SINS waits for each, so one is outstanding; a restarted SINS
+/// is answered a second's worth at once. Not keep all: a killed SINS's reader, until DDS
+/// notices it gone (its participant's lease), acknowledges nothing, and a keep-all writer
+/// would stop at Cyclone's watermark of unacknowledged bytes (30 kB at first, measured as the
+/// restarted SINS's corrections held back for 9 s).
+constexpr int kCorrectionHistory = 100;
 
 /// The table of idl/monorail.idl. Why the figures: the deadline is ten IMU samples' worth at
 /// the slowest rate; the lease twice that, so a dead process is noticed within two seconds;
@@ -20,24 +35,26 @@ TopicQos qosOf(TopicKind kind) {
   switch (kind) {
     case TopicKind::kImuBatch:
     case TopicKind::kNavState:
+      return {0, true, kRestartHistory, DDS_SECS(1), DDS_SECS(2)};
     case TopicKind::kDriveState:
-      return {0, false, DDS_SECS(1), DDS_SECS(2)};
+      return {0, false, 0, DDS_SECS(1), DDS_SECS(2)};
     case TopicKind::kNavCorrection:
-      return {0, false, none, DDS_SECS(2)};
+      return {kCorrectionHistory, false, 0, none, DDS_SECS(2)};
     case TopicKind::kRfidRead:
-      return {0, false, none, none};
+      return {0, true, kRestartHistory, none, none};
     case TopicKind::kRailFix:
     case TopicKind::kCraneTruth:
-      return {64, false, none, none};
+      return {64, false, 0, none, none};
     case TopicKind::kFusedPose:
     case TopicKind::kStopAdvisory:
-      return {64, false, DDS_SECS(1), DDS_SECS(2)};
+      return {64, false, 0, DDS_SECS(1), DDS_SECS(2)};
     case TopicKind::kStopTarget:
-      return {1, true, none, none};
+    case TopicKind::kCheckpoint:
+      return {1, true, 0, none, none};
     case TopicKind::kServiceStatus:
-      return {1, true, DDS_SECS(3), DDS_SECS(3)};
+      return {1, true, 0, DDS_SECS(3), DDS_SECS(3)};
   }
-  return {1, false, none, none};
+  return {1, false, 0, none, none};
 }
 
 }  // namespace
@@ -57,6 +74,10 @@ Qos topicQos(TopicKind kind) {
   }
   dds_qset_durability(
       qos.get(), table.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  if (table.late_joiner_depth > 0) {
+    dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, table.late_joiner_depth,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  }
   if (table.deadline != DDS_INFINITY) dds_qset_deadline(qos.get(), table.deadline);
   if (table.lease != DDS_INFINITY) {
     dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, table.lease);

@@ -6,7 +6,10 @@
 //
 // The SINS may have missed the first batches the recorder received (its reader matched the
 // IMU's writer later, at start-up): reprocessing starts at the batch where the recorded SINS
-// run started, whose id is the time of its first sample.
+// run started, whose id is the time of its first sample. A capture started after that batch
+// (mid-run) starts from its first checkpoint that both the SINS and the fusion took (after
+// the same update), and is compared from there; the stop advisor, which keeps no checkpoint,
+// is then not compared.
 //
 // Order of the inputs, as the services see them: the IMU batches in the order received; a tag
 // read before the first batch that reaches its time (the fusion takes reads at the first
@@ -70,6 +73,7 @@ struct Output {
 
 struct Settings {
   std::string crane_id;
+  std::uint64_t fingerprint = 0;  ///< of the configuration, which the checkpoints must match
   service::SinsSettings sins;
   nodes::FusionNodeSettings fusion;
   service::AdvisorSettings advisor;
@@ -93,7 +97,9 @@ navigation::Result<Settings> loadSettings(const std::string& config_path,
   if (!navigation) return navigation.error();
   auto map = adapters::loadTrackMap(navigation.value().track_csv, navigation.value().tags_csv);
   if (!map) return map.error();
-  return Settings{crane, sins.value(), fusion.value(), advisor.value(), std::move(map).value()};
+  return Settings{crane,           service::navigationFingerprint(config.value()),
+                  sins.value(),    fusion.value().node,
+                  advisor.value(), std::move(map).value()};
 }
 
 /// The configuration a capture carries (monorail-record --attach CRANE/crane.toml=...): the
@@ -177,6 +183,13 @@ class Chain {
             settings.advisor.node, settings.map, advisor_report_,
             [this](const monorail_StopAdvisory& a) { record("StopAdvisory", dds::encode(a)); }) {}
 
+  /// Takes up a checkpoint pair of the SINS and the fusion; the reads and batches before it
+  /// are then skipped as seen.
+  navigation::Result<navigation::Success> restore(const nodes::Checkpoint& sins,
+                                                  const nodes::Checkpoint& fusion) {
+    if (auto restored = sins_.restore(sins); !restored) return restored;
+    return fusion_.restore(fusion);
+  }
   void setReads(std::vector<dds::Decoded<monorail_RfidRead>> reads) { reads_ = std::move(reads); }
   void setDrive(std::vector<dds::Decoded<monorail_DriveState>> drive) { drive_ = std::move(drive); }
   void setTargets(std::vector<dds::TimedTarget> targets) { targets_ = std::move(targets); }
@@ -251,19 +264,51 @@ class Chain {
   std::map<std::string, std::vector<Output>> outputs_;
 };
 
+/// Where reprocessing starts: at the SINS's run's first batch, or at a checkpoint pair.
+struct Start {
+  std::optional<std::uint64_t> first_run_id;
+  std::optional<std::pair<nodes::Checkpoint, nodes::Checkpoint>> checkpoints;  ///< SINS, fusion
+  std::uint64_t checkpoint_log_time_ns = 0;  ///< the later of the pair at the recorder
+};
+
 bool isNoPose(const std::vector<std::uint8_t>& cdr) {
   auto advisory = dds::decode<monorail_StopAdvisory>(cdr);
   return advisory && advisory.value()->phase == monorail_STOP_NO_POSE;
 }
 
-/// The recorded outputs of the crane, by topic, in the order received.
+/// Whether a recorded output came after the checkpoint reprocessing started from: a state,
+/// correction or pose by its update's number, a fix by when it came.
+bool afterCheckpoint(const std::string& topic, const mcap::Message& m, const Start& start) {
+  if (!start.checkpoints) return true;
+  const nodes::Checkpoint& at = start.checkpoints->first;
+  const auto later = [&](std::uint64_t run, std::uint64_t sequence) {
+    return run != at.run_id || sequence > at.sequence;
+  };
+  if (topic == "NavState") {
+    auto s = dds::decode<monorail_NavState>(m.data);
+    return s && later(s.value()->run_id, s.value()->sequence_number);
+  }
+  if (topic == "NavCorrection") {
+    auto c = dds::decode<monorail_NavCorrection>(m.data);
+    return c && later(c.value()->run_id, c.value()->sequence_number);
+  }
+  if (topic == "FusedPose") {
+    auto p = dds::decode<monorail_FusedPose>(m.data);
+    return p && later(p.value()->run_id, p.value()->sequence_number);
+  }
+  return m.log_time_ns > start.checkpoint_log_time_ns;
+}
+
+/// The recorded outputs of the crane, by topic, in the order received; from a checkpoint,
+/// those after it, and no advisories (the advisor starts afresh there).
 std::map<std::string, std::vector<const mcap::Message*>> recordedOutputs(
-    const mcap::Contents& capture, const Channels& channels) {
+    const mcap::Contents& capture, const Channels& channels, const Start& start) {
   std::map<std::string, std::vector<const mcap::Message*>> recorded;
   for (const mcap::Message& m : capture.messages) {
     const auto it = channels.outputs.find(m.channel_id);
     if (it == channels.outputs.end()) continue;
-    if (it->second == "StopAdvisory" && isNoPose(m.data)) continue;
+    if (it->second == "StopAdvisory" && (isNoPose(m.data) || start.checkpoints)) continue;
+    if (!afterCheckpoint(it->second, m, start)) continue;
     recorded[it->second].push_back(&m);
   }
   return recorded;
@@ -271,9 +316,13 @@ std::map<std::string, std::vector<const mcap::Message*>> recordedOutputs(
 
 /// Prints, per topic, how many outputs agree byte for byte; returns whether all do.
 bool compare(const std::map<std::string, std::vector<const mcap::Message*>>& recorded,
-             const std::map<std::string, std::vector<Output>>& reprocessed) {
+             const std::map<std::string, std::vector<Output>>& reprocessed, const Start& start) {
   bool same = true;
   for (const char* topic : kOutputs) {
+    if (start.checkpoints && std::string(topic) == "StopAdvisory") {
+      std::printf("%-14s not compared: the advisor keeps no checkpoint\n", topic);
+      continue;
+    }
     const auto r = recorded.find(topic);
     const auto p = reprocessed.find(topic);
     const std::size_t n_recorded = r == recorded.end() ? 0 : r->second.size();
@@ -427,6 +476,139 @@ std::vector<dds::Decoded<T>> recordedInputs(const mcap::Contents& capture, const
   return samples;
 }
 
+/// Whether a recorded batch of the crane holds the sample the SINS's run started with.
+bool holdsRunStart(const mcap::Contents& capture, const Channels& channels, std::uint64_t run_id) {
+  for (const mcap::Message& m : capture.messages) {
+    if (!isDataInput(channels, m, "ImuBatch")) continue;
+    auto batch = dds::decode<monorail_ImuBatch>(m.data);
+    if (!batch) continue;
+    const monorail_ImuBatch& b = *batch.value();
+    for (std::uint32_t i = 0; i < b.samples._length; ++i) {
+      if (b.samples._buffer[i].t_ns == static_cast<std::int64_t>(run_id)) return true;
+    }
+  }
+  return false;
+}
+
+/// The crane's recorded checkpoints that fit its configuration, with when each came.
+struct RecordedCheckpoints {
+  std::vector<std::pair<nodes::Checkpoint, std::uint64_t>> sins, fusion;
+  std::size_t refused = 0;
+  std::string last_refusal;
+};
+
+RecordedCheckpoints recordedCheckpoints(const mcap::Contents& capture, const std::string& crane,
+                                        std::uint64_t fingerprint) {
+  RecordedCheckpoints found;
+  for (const mcap::Message& m : capture.messages) {
+    const auto channel = capture.channels.find(m.channel_id);
+    if (channel == capture.channels.end() || dds::ddsTopicOf(channel->second) != "Checkpoint" ||
+        dds::partitionOf(channel->second) != crane) {
+      continue;
+    }
+    auto sample = dds::decode<monorail_Checkpoint>(m.data);
+    if (!sample) continue;  // a dispose, or damaged
+    const monorail_Checkpoint& s = *sample.value();
+    auto checkpoint = nodes::decodeCheckpoint(
+        std::vector<std::uint8_t>(s.data._buffer, s.data._buffer + s.data._length));
+    navigation::Result<navigation::Success> fits =
+        checkpoint
+            ? nodes::checkFits(checkpoint.value(), checkpoint.value().kind, crane, fingerprint)
+            : navigation::Result<navigation::Success>(checkpoint.error());
+    if (!fits) {
+      ++found.refused;
+      found.last_refusal = fits.error().message;
+      continue;
+    }
+    auto& list =
+        checkpoint.value().kind == nodes::CheckpointKind::kSins ? found.sins : found.fusion;
+    list.emplace_back(std::move(checkpoint).value(), m.log_time_ns);
+  }
+  return found;
+}
+
+/// What of the crane a capture holds from its start: the first sensor time of crane control's
+/// drive and of the tag reads, the first update numbers of the states, corrections and poses.
+struct Coverage {
+  std::optional<std::int64_t> first_drive_ns, first_read_ns;
+  std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> first_update;  ///< run, number
+};
+
+Coverage coverageOf(const mcap::Contents& capture, const Channels& channels) {
+  Coverage coverage;
+  const auto note = [&](const char* topic, std::uint64_t run, std::uint64_t sequence) {
+    coverage.first_update.emplace(topic, std::make_pair(run, sequence));
+  };
+  for (const mcap::Message& m : capture.messages) {
+    if (isDataInput(channels, m, "DriveState") && !coverage.first_drive_ns) {
+      if (auto d = dds::decode<monorail_DriveState>(m.data))
+        coverage.first_drive_ns = d.value()->t_ns;
+    } else if (isDataInput(channels, m, "RfidRead") && !coverage.first_read_ns) {
+      if (auto r = dds::decode<monorail_RfidRead>(m.data)) coverage.first_read_ns = r.value()->t_ns;
+    }
+    const auto out = channels.outputs.find(m.channel_id);
+    if (out == channels.outputs.end() || coverage.first_update.contains(out->second)) continue;
+    if (out->second == "NavState") {
+      if (auto s = dds::decode<monorail_NavState>(m.data))
+        note("NavState", s.value()->run_id, s.value()->sequence_number);
+    } else if (out->second == "NavCorrection") {
+      if (auto c = dds::decode<monorail_NavCorrection>(m.data))
+        note("NavCorrection", c.value()->run_id, c.value()->sequence_number);
+    } else if (out->second == "FusedPose") {
+      if (auto p = dds::decode<monorail_FusedPose>(m.data))
+        note("FusedPose", p.value()->run_id, p.value()->sequence_number);
+    }
+  }
+  return coverage;
+}
+
+/// Whether the capture holds everything that came after a checkpoint pair: the drive's
+/// readings the fusion had not yet had (it takes each `delay_s` after its time, so it had those
+/// older than that), the reads after the update, and every state, correction and pose after it.
+bool continuesFrom(const Coverage& coverage, const nodes::Checkpoint& at, double delay_s) {
+  const auto delay_ns = static_cast<std::int64_t>(delay_s * 1e9);
+  if (coverage.first_drive_ns && *coverage.first_drive_ns > at.t_ns - delay_ns) return false;
+  if (coverage.first_read_ns && *coverage.first_read_ns > at.t_ns) return false;
+  for (const char* topic : {"NavState", "NavCorrection", "FusedPose"}) {
+    const auto first = coverage.first_update.find(topic);
+    if (first == coverage.first_update.end()) return false;
+    if (first->second.first == at.run_id && first->second.second > at.sequence + 1) return false;
+  }
+  return true;
+}
+
+/// Where reprocessing starts: the recorded SINS run's first batch when the capture holds it,
+/// else the first checkpoint pair recorded once the capture had every continuous topic; an
+/// error naming what is missing when neither is there.
+navigation::Result<Start> startOf(const mcap::Contents& capture, const Channels& channels,
+                                  const Settings& settings,
+                                  std::optional<std::uint64_t> first_run_id) {
+  const std::string& crane = settings.crane_id;
+  if (!first_run_id || holdsRunStart(capture, channels, *first_run_id)) {
+    return Start{first_run_id, std::nullopt, 0};
+  }
+  const RecordedCheckpoints found = recordedCheckpoints(capture, crane, settings.fingerprint);
+  const Coverage coverage = coverageOf(capture, channels);
+  const double delay_s = settings.fusion.navigator.odometer.delay_s;
+  for (const auto& [sins, sins_time] : found.sins) {
+    if (!continuesFrom(coverage, sins, delay_s)) continue;
+    for (const auto& [fusion, fusion_time] : found.fusion) {
+      if (fusion.run_id != sins.run_id || fusion.sequence != sins.sequence) continue;
+      return Start{std::nullopt, std::make_pair(sins, fusion), std::max(sins_time, fusion_time)};
+    }
+  }
+  std::string why = "the capture starts after the SINS's run began (its first sample at " +
+                    std::to_string(static_cast<double>(*first_run_id) * 1e-9) +
+                    " s of sensor time is in no batch) and holds no checkpoint of both the SINS "
+                    "and the fusion after one update with all that came after it (" +
+                    std::to_string(found.sins.size()) + " of the SINS, " +
+                    std::to_string(found.fusion.size()) + " of the fusion";
+  if (found.refused > 0) {
+    why += ", " + std::to_string(found.refused) + " refused: " + found.last_refusal;
+  }
+  return navigation::Error{why + "): nothing to start from; record the Checkpoint topic too"};
+}
+
 struct BatchesFed {
   std::size_t reprocessed = 0;
   std::size_t skipped = 0;  ///< before the recorded SINS run's first sample
@@ -502,19 +684,34 @@ int runReprocess(const ReprocessOptions& options) {
   const std::string& crane = settings.value().crane_id;
   const Channels channels = classify(capture.value(), crane);
 
+  const auto first_run_id = firstRunId(capture.value(), channels);
+  auto start = startOf(capture.value(), channels, settings.value(), first_run_id);
+  if (!start) return refuse(options.capture_path + ": " + start.error().message);
   BadInputs bad;
   Chain chain(settings.value());
+  if (const auto& pair = start.value().checkpoints) {
+    if (auto restored = chain.restore(pair->first, pair->second); !restored) {
+      return refuse(options.capture_path + ": " + restored.error().message);
+    }
+    std::printf(
+        "crane %s: from the checkpoints after update %llu of run %llu (%.3f s of sensor "
+        "time)\n",
+        crane.c_str(), static_cast<unsigned long long>(pair->first.sequence),
+        static_cast<unsigned long long>(pair->first.run_id),
+        static_cast<double>(pair->first.t_ns) * 1e-9);
+  }
   chain.setReads(recordedInputs<monorail_RfidRead>(capture.value(), channels, "RfidRead", bad));
   chain.setDrive(recordedInputs<monorail_DriveState>(capture.value(), channels, "DriveState", bad));
   chain.setTargets(dds::timedTargets(capture.value(), crane));
   const BatchesFed fed =
-      feedBatches(capture.value(), channels, firstRunId(capture.value(), channels), chain, bad);
+      feedBatches(capture.value(), channels, start.value().first_run_id, chain, bad);
   std::printf(
       "crane %s: %zu IMU batches reprocessed (%zu before the SINS's first run left out), "
       "%llu inputs undecodable, %llu rejected by the nodes\n",
       crane.c_str(), fed.reprocessed, fed.skipped, static_cast<unsigned long long>(bad.count()),
       static_cast<unsigned long long>(chain.rejected()));
-  const bool same = compare(recordedOutputs(capture.value(), channels), chain.outputs());
+  const bool same = compare(recordedOutputs(capture.value(), channels, start.value()),
+                            chain.outputs(), start.value());
   if (!options.out_path.empty()) {
     auto written = writeOutput(options.out_path, capture.value(), channels, crane, chain.outputs());
     if (!written) return refuse(written.error().message);

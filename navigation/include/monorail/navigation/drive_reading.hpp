@@ -26,4 +26,11 @@ struct DriveReading {
   std::uint32_t fault_flags = 0;  ///< kDriveFault* bits
 };
 
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, DriveReading& r) {
+  a(r.t_ns, r.encoder_count, r.wheel_speed_mps, r.brake, r.mode, r.commanded_speed_mps,
+    r.fault_flags);
+}
+
 }  // namespace monorail::navigation

@@ -11,6 +11,11 @@ struct Geodetic {
   double lon_rad = 0.0;  ///< longitude, rad, east positive
   double h_m = 0.0;      ///< height above the ellipsoid, m
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, Geodetic& g) {
+  a(g.lat_rad, g.lon_rad, g.h_m);
+}
 
 namespace wgs84 {
 inline constexpr double kSemiMajorAxis_m = 6378137.0;

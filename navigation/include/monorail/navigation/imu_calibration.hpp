@@ -18,11 +18,21 @@ struct SensorCalibration {
   /// I + scale + misalignment: maps the true rate to the measured one, less the bias.
   Eigen::Matrix3d errorMatrix() const;
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, SensorCalibration& c) {
+  a(c.bias, c.scale_factor, c.misalignment);
+}
 
 struct ImuCalibration {
   SensorCalibration gyro;
   SensorCalibration accel;
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, ImuCalibration& c) {
+  a(c.gyro, c.accel);
+}
 
 /// Removes the calibration terms from raw increments. Built once: the inverses are computed
 /// here, not per sample.
@@ -31,6 +41,12 @@ class ImuCorrector {
   explicit ImuCorrector(const ImuCalibration& calibration = {});
   /// The corrected sample; dt_s is the sample's interval, over which the bias integrates.
   ImuSample correct(const ImuSample& raw, double dt_s) const;
+
+  /// Its state, for a checkpoint (state_archive.hpp).
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(gyro_inverse_, accel_inverse_, gyro_bias_radps_, accel_bias_mps2_);
+  }
 
  private:
   Eigen::Matrix3d gyro_inverse_;

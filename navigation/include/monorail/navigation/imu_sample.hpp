@@ -17,4 +17,10 @@ inline double secondsFromNanoseconds(std::int64_t t_ns) {
   return static_cast<double>(t_ns) / kNanosecondsPerSecond;
 }
 
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, ImuSample& s) {
+  a(s.t_ns, s.dtheta_b, s.dv_b);
+}
+
 }  // namespace monorail::navigation

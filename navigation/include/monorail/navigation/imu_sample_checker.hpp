@@ -39,6 +39,12 @@ class ImuSampleChecker {
   std::optional<ImuRejection> check(const ImuSample& sample);
   std::optional<std::int64_t> samplePeriod_ns() const { return period_ns_; }
 
+  /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(period_ns_, last_t_ns_);
+  }
+
  private:
   ImuCheckLimits limits_;
   std::optional<std::int64_t> period_ns_;

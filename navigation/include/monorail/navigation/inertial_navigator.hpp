@@ -60,7 +60,20 @@ class InertialNavigator {
   std::int64_t samplePeriod_ns() const { return sample_period_ns_; }
   const ImuCalibration& calibration() const { return calibration_; }
 
+  /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    bool aligned = strapdown_.has_value();
+    a(queue_, alignment_window_, calibration_, sample_period_ns_, last_sample_ns_, last_update_ns_,
+      aligned);
+    if (!aligned) strapdown_.reset();
+    if (aligned && !strapdown_) emplaceStrapdown(EarthNavState{});
+    if (strapdown_) a(*strapdown_);
+  }
+
  private:
+  /// The strapdown of the configured compensation, starting at `initial`.
+  void emplaceStrapdown(const EarthNavState& initial);
   void notePeriod(const ImuSample& sample);
   Result<std::optional<InertialOutput>> align(const ImuSample& sample);
   void startStrapdown(const AlignmentResult& aligned);

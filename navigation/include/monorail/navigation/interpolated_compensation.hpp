@@ -40,10 +40,20 @@ class InterpolatingCompensator {
   };
   std::vector<Compensated> push(const ImuSample& sample);
 
+  /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(window_, started_);
+  }
+
  private:
   struct Entry {
     ImuSample sample;
     bool history;
+    template <typename Archive>
+    void archive(Archive& a) {
+      a(sample, history);
+    }
   };
   /// The increment of window entry `position` (0 .. 2m) from the whole window.
   CompensatedIncrement<double> compensateAt(int position) const;

@@ -13,6 +13,11 @@ struct MeasurementRecord {
   double normalised_innovation_squared = 0.0;  ///< y' S^-1 y, chi-square with m dof
   bool accepted = false;                       ///< false when gated
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive, int kMeasurementSize>
+void archive(Archive& a, MeasurementRecord<kMeasurementSize>& r) {
+  a(r.innovation, r.innovation_covariance, r.normalised_innovation_squared, r.accepted);
+}
 
 template <int kStateSize>
 void propagateCovariance(Eigen::Matrix<double, kStateSize, kStateSize>& covariance,

@@ -66,6 +66,11 @@ struct WheelSpeed {
   double speed_mps = 0.0;
   double variance_m2ps2 = 0.0;  ///< the counts' resolution and timing, (m/s)^2
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, WheelSpeed& w) {
+  a(w.start_ns, w.middle_ns, w.end_ns, w.speed_mps, w.variance_m2ps2);
+}
 
 class Odometer {
  public:
@@ -87,6 +92,13 @@ class Odometer {
   /// the wheel not turning over `still_s`.
   bool brakeHolds(std::int64_t t_ns, double still_s) const;
   bool brakeApplied() const { return last_ && last_->brake == BrakeState::kApplied; }
+
+  /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(status_, last_, window_start_, window_distance_m_, window_readings_, closed_, last_turn_ns_,
+      disagreeing_since_ns_, agreeing_since_ns_);
+  }
 
  private:
   void startWindow(const DriveReading& reading);

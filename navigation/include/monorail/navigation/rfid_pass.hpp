@@ -39,6 +39,11 @@ struct RfidFix {
   int reads = 0;
   bool from_rssi_peak = false;  ///< the RSSI peak was weighed in, besides the edges
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, RfidFix& f) {
+  a(f.epc, f.t_ns, f.imu_chainage_m, f.navigation_chainage_m, f.sigma_m, f.reads, f.from_rssi_peak);
+}
 
 struct RfidEvent {
   enum class Kind { kUnknownTag, kMissedTag };
@@ -47,6 +52,11 @@ struct RfidEvent {
   std::int64_t t_ns = 0;
   double chainage_m = 0.0;  ///< the navigation's, when the event was decided
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, RfidEvent& e) {
+  a(e.kind, e.epc, e.t_ns, e.chainage_m);
+}
 
 class RfidPassDetector {
  public:
@@ -63,14 +73,28 @@ class RfidPassDetector {
   std::vector<RfidFix> takeFixes();
   std::vector<RfidEvent> takeEvents();
 
+  /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(open_, unknown_reported_, read_this_pass_, passed_, fixes_, events_);
+  }
+
  private:
   struct Sample {
     std::int64_t t_ns;
     double chainage_m;
     double rssi_dbm;
+    template <typename Archive>
+    void archive(Archive& a) {
+      a(t_ns, chainage_m, rssi_dbm);
+    }
   };
   struct Burst {
     std::vector<Sample> samples;
+    template <typename Archive>
+    void archive(Archive& a) {
+      a(samples);
+    }
   };
   struct Estimate {
     double chainage_m;

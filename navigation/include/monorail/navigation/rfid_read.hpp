@@ -14,4 +14,10 @@ struct RfidRead {
   double rssi_dbm = 0.0;  ///< peak received signal strength, dBm
 };
 
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, RfidRead& r) {
+  a(r.t_ns, r.reader_id, r.epc, r.antenna, r.rssi_dbm);
+}
+
 }  // namespace monorail::navigation

@@ -22,6 +22,11 @@ struct EarthNavState {
   Eigen::Vector3d v_n = Eigen::Vector3d::Zero();             ///< ENU velocity, m/s
   Geodetic position;
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, EarthNavState& s) {
+  a(s.t_ns, s.q_nb, s.v_n, s.position);
+}
 
 /// Navigation state in a non-rotating frame without gravity, for algorithm tests.
 struct InertialNavState {
@@ -102,6 +107,14 @@ class Strapdown {
   /// are kept: they belong to the update in progress.
   void setState(const State& state) { state_ = state; }
   void setCalibration(const ImuCalibration& calibration) { corrector_ = ImuCorrector(calibration); }
+
+  /// Its state, for a checkpoint (state_archive.hpp): what the method (N, or the
+  /// interpolation's lookahead) does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(state_, corrector_, last_sample_end_ns_, pending_, dtheta_, dv_);
+    if (interpolator_) a(*interpolator_);
+  }
 
   /// Adds one sample; returns the update when it completes a group of N.
   std::optional<Update> push(const ImuSample& sample) {

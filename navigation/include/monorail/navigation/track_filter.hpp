@@ -23,6 +23,11 @@ struct OdometerErrors {
   double scale = 0.0;
   double creep_per_mps2 = 0.0;  ///< per m/s^2 of gravity's pull along the rail
 };
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, OdometerErrors& e) {
+  a(e.scale, e.creep_per_mps2);
+}
 
 using FilterVector = Eigen::Matrix<double, filter_state::kSize, 1>;
 using FilterMatrix = Eigen::Matrix<double, filter_state::kSize, filter_state::kSize>;
@@ -108,6 +113,12 @@ class TrackFilter {
     return covariance_.topLeftCorner<error_state::kSize, error_state::kSize>();
   }
   const FilterMatrix& covariance() const { return covariance_; }
+
+  /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    a(error_, covariance_);
+  }
 
  private:
   FilterVector error_ = FilterVector::Zero();

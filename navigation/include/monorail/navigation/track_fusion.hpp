@@ -54,6 +54,14 @@ struct FusedState {
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
 };
 
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, FusedState& s) {
+  a(s.t_ns, s.status, s.standing_still, s.chainage_m, s.speed_mps, s.sigma_chainage_m,
+    s.protection_level_m, s.sigma_speed_mps, s.odometer, s.brake_applied, s.odometer_errors,
+    s.sigma_odometer_errors, s.position, s.v_n, s.q_nb);
+}
+
 /// One tag fix as the filter judged it.
 struct FixRecord {
   RfidFix fix;
@@ -61,6 +69,12 @@ struct FixRecord {
   MeasurementRecord<1> record;
   bool reacquired = false;  ///< taken after a loss of integrity, agreeing with the fix before
 };
+
+/// Its state, for a checkpoint (state_archive.hpp).
+template <typename Archive>
+void archive(Archive& a, FixRecord& r) {
+  a(r.fix, r.applied_t_ns, r.record, r.reacquired);
+}
 
 /// What the strapdown takes back after an update.
 struct NavigationCorrection {
@@ -95,16 +109,40 @@ class TrackFusion {
   /// Why drive readings were refused since the last call (out of order, not finite).
   std::vector<std::string> takeDriveErrors();
 
+  /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
+  template <typename Archive>
+  void archive(Archive& a) {
+    bool started = filter_.has_value();
+    a(passes_, started);
+    if (!started) filter_.reset();
+    if (started && !filter_) emplaceFilter();
+    if (filter_) a(*filter_);
+    a(calibration_, last_constraint_ns_, last_chainage_m_, latest_, pending_reads_, pending_drive_,
+      odometer_, odometer_errors_, held_chainage_m_, drive_errors_, along_track_correction_m_,
+      corrections_, velocity_changes_, consecutive_rejections_, integrity_lost_, last_rejected_,
+      fix_records_);
+  }
+
  private:
   struct CorrectionMark {
     std::int64_t t_ns;
     double along_track_m;  ///< sum of the along-track corrections fed back until t_ns
+    template <typename Archive>
+    void archive(Archive& a) {
+      a(t_ns, along_track_m);
+    }
   };
   struct VelocityChange {
     std::int64_t t_ns;
     Eigen::Vector3d dv_n;  ///< what the IMU measured over one update, gravity taken out
     double dt_s;
+    template <typename Archive>
+    void archive(Archive& a) {
+      a(t_ns, dv_n, dt_s);
+    }
   };
+  /// The filter as start() makes it, before its state is read into it.
+  void emplaceFilter(const ErrorMatrix& covariance = ErrorMatrix::Zero());
   void takeReadsUntil(std::int64_t t_ns);
   /// The time up to which the drive's readings are taken at an update of t_ns: its delay back.
   std::int64_t driveTime_ns(std::int64_t t_ns) const;

@@ -20,6 +20,7 @@ enum class TopicKind {
   kStopAdvisory,
   kServiceStatus,
   kCraneTruth,
+  kCheckpoint,
 };
 
 /// The QoS every reader and writer of the topic uses.
@@ -47,6 +48,7 @@ MONORAIL_TOPIC(StopTarget);
 MONORAIL_TOPIC(StopAdvisory);
 MONORAIL_TOPIC(ServiceStatus);
 MONORAIL_TOPIC(CraneTruth);
+MONORAIL_TOPIC(Checkpoint);
 
 #undef MONORAIL_TOPIC
 
