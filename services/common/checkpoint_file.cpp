@@ -1,6 +1,8 @@
 #include "checkpoint_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,6 +17,15 @@ namespace {
 
 std::string systemError(const std::string& what, const std::string& path) {
   return what + " " + path + ": " + std::strerror(errno);
+}
+
+/// When the host started, in seconds of the wall clock.
+std::time_t bootTime_s() {
+  timespec now{};
+  timespec since_boot{};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  ::clock_gettime(CLOCK_BOOTTIME, &since_boot);
+  return now.tv_sec - since_boot.tv_sec;
 }
 
 /// Flushes a file or a folder to the disk.
@@ -41,15 +52,25 @@ CheckpointFile::~CheckpointFile() {
 }
 
 navigation::Result<std::optional<nodes::Checkpoint>> CheckpointFile::load() const {
-  std::error_code error;
-  if (!std::filesystem::exists(path_, error)) return std::optional<nodes::Checkpoint>{};
+  struct stat file {};
+  if (::stat(path_.c_str(), &file) != 0) {
+    if (errno == ENOENT) return std::optional<nodes::Checkpoint>{};
+    return navigation::Error{systemError("cannot read", path_)};
+  }
+  // Sensor time is the IMU host's monotonic clock, which starts again with the host: a
+  // checkpoint from before the boot holds times that the new clock has not reached.
+  if (file.st_mtime < bootTime_s()) {
+    return navigation::Error{path_ +
+                             ": written before the host last started, when the sensor "
+                             "clock started again"};
+  }
+  if (static_cast<std::uintmax_t>(file.st_size) > nodes::kMaxCheckpointBytes) {
+    return navigation::Error{path_ + ": " + std::to_string(file.st_size) +
+                             " bytes, more than a checkpoint's " +
+                             std::to_string(nodes::kMaxCheckpointBytes)};
+  }
   std::ifstream in(path_, std::ios::binary);
   if (!in) return navigation::Error{systemError("cannot read", path_)};
-  const auto size = std::filesystem::file_size(path_, error);
-  if (error || size > nodes::kMaxCheckpointBytes) {
-    return navigation::Error{path_ + ": " + std::to_string(size) +
-                             " bytes, more than a checkpoint's"};
-  }
   const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in),
                                         std::istreambuf_iterator<char>()};
   auto checkpoint = nodes::decodeCheckpoint(bytes);

@@ -103,24 +103,20 @@ bool FusionNode::answerAgain(const monorail_NavState& state) {
 }
 
 // Taken up, a checkpoint is handed the SINS's writer's history: the updates it holds already
-// are skipped. The first after it must follow it; else the crane went on unseen, further than
-// the state can tell, and the fusion starts afresh.
+// are skipped. The SINS goes on from the update after it, or a few later (its checkpoint file
+// may be one newer than the fusion's), taken as any short gap. Else the crane went on unseen,
+// further than the state can tell: the SINS's updates are not taken until it aligns anew,
+// which starts the fusion again from the checkpoint's solution, widened.
 bool FusionNode::continuesCheckpoint(const monorail_NavState& state) {
   const bool same_run = state.run_id == run_id_;
   if (same_run && state.sequence_number <= sequence_) return false;
   resuming_ = false;
-  if (same_run && state.sequence_number == sequence_ + 1) return true;
+  if (same_run && state.sequence_number <= sequence_ + kGapAfterCheckpoint) return true;
   report_.error("NavState run " + std::to_string(state.run_id) + " update " +
-                std::to_string(state.sequence_number) + " does not follow the checkpoint (run " +
+                std::to_string(state.sequence_number) + " does not continue the checkpoint (run " +
                 std::to_string(run_id_) + " update " + std::to_string(sequence_) +
-                "): starting afresh");
-  Report ignored;
-  FusionNode fresh(settings_, map_, ignored, {});
-  std::vector<std::uint8_t> bytes;
-  navigation::StateWriter writer(bytes);
-  fresh.archive(writer);
-  navigation::StateReader reader(bytes.data(), bytes.size());
-  archive(reader);
+                "): waiting for the SINS to align anew");
+  run_id_ = 0;
   return true;
 }
 
@@ -144,6 +140,7 @@ navigation::Result<navigation::Success> FusionNode::restore(const Checkpoint& ch
   if (auto read = readStateInto(scratch, *this, checkpoint, "the fusion's"); !read) return read;
   sent_.clear();
   resuming_ = true;
+  report_.degraded = navigation::excluded(odometer_);
   return navigation::Success{};
 }
 
@@ -175,12 +172,20 @@ void FusionNode::start(const monorail_NavState& state,
                            : config.init_chainage_sigma_m;
   run_id_ = state.run_id;
   sequence_ = state.sequence_number;
+  forgetSourcesAhead(state.t_ns);
   spdlog::info("run {}: aligned; starting at chainage {:.3f} m, sigma {:.3f} m", run_id_, chainage,
                sigma);
   sent_.clear();
   send(fusion_.start(alignment, chainage, sigma));
   publishPose(state);
   if (clock_.due(run_id_, state.t_ns)) takeCheckpoint(state.t_ns);
+}
+
+// A source last heard of later than a new alignment has a clock that started again (a
+// simulation run anew): its numbers and times start afresh too, and are no repeats.
+void FusionNode::forgetSourcesAhead(std::int64_t t_ns) {
+  std::erase_if(reads_, [&](const auto& reader) { return reader.second.t_ns > t_ns; });
+  if (drive_.t_ns > t_ns) drive_ = SourceMark{};
 }
 
 void FusionNode::send(const navigation::NavigationCorrection& correction) {

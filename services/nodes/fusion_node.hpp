@@ -72,6 +72,7 @@ class FusionNode {
   /// one kept.
   bool answerAgain(const monorail_NavState& state);
   bool continuesCheckpoint(const monorail_NavState& state);
+  void forgetSourcesAhead(std::int64_t t_ns);
   void takeCheckpoint(std::int64_t t_ns);
   void start(const monorail_NavState& state, const navigation::AlignmentResult& alignment);
   void send(const navigation::NavigationCorrection& correction);
@@ -83,9 +84,12 @@ class FusionNode {
   void followSequence(const char* topic, std::uint64_t sequence, std::int64_t t_ns,
                       SourceMark& last);
 
-  /// Corrections kept for a SINS restarted from its checkpoint: about 10 s at 200 Hz, ten times
+  /// Corrections kept for a SINS restarted from its checkpoint: 20 s at 100 Hz, twenty times
   /// the checkpoints' interval.
   static constexpr std::size_t kSentKept = 2048;
+  /// Updates the SINS may be ahead of a restored fusion's checkpoint and go on: a second's at
+  /// 200 Hz, for files written a checkpoint apart.
+  static constexpr std::uint64_t kGapAfterCheckpoint = 256;
 
   FusionNodeSettings settings_;
   const navigation::TrackMap& map_;

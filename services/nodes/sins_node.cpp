@@ -57,14 +57,29 @@ void SinsNode::onBatch(const monorail_ImuBatch& batch) {
 
 // A restored SINS may be sent again what its state already holds (the IMU writer's history,
 // a capture's batches before the checkpoint): a number up to the checkpoint's, ending no later
-// than its last sample. A restarted source numbers from 1 again, but its samples come later.
+// than its last sample. A restarted IMU numbers from 1 again, but its samples come later; one
+// whose samples come earlier has a clock that started again (a simulation run anew), and
+// continues nothing the checkpoint holds.
 bool SinsNode::integratedBeforeRestore(const monorail_ImuBatch& batch) {
-  if (!resuming_) return false;
-  const bool integrated =
-      batch.sequence_number <= batch_sequence_ && batch.samples._length > 0 &&
-      batch.samples._buffer[batch.samples._length - 1].t_ns <= last_sample_.t_ns;
-  resuming_ = integrated;
-  return integrated;
+  if (!resuming_ || batch.samples._length == 0) return false;
+  const std::int64_t first_ns = batch.samples._buffer[0].t_ns;
+  const std::int64_t last_ns = batch.samples._buffer[batch.samples._length - 1].t_ns;
+  if (batch.sequence_number <= batch_sequence_ && last_ns <= last_sample_.t_ns) {
+    ++skipped_after_restore_;
+    return true;
+  }
+  resuming_ = false;
+  spdlog::info("went on from the checkpoint at ImuBatch sequence {}, {} batches it held skipped",
+               batch.sequence_number, skipped_after_restore_);
+  if (first_ns <= last_sample_.t_ns) {
+    report_.error("ImuBatch crane '" + settings_.crane_id + "' sequence " +
+                  std::to_string(batch.sequence_number) + ": its samples start at " +
+                  std::to_string(first_ns) + " ns, before the checkpoint's last, " +
+                  std::to_string(last_sample_.t_ns) +
+                  " ns: the IMU's clock started again; aligning anew");
+    restart();
+  }
+  return false;
 }
 
 /// Judges a batch's sequence number: a duplicate is skipped, a gap counted (the samples' times

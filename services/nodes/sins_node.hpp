@@ -101,6 +101,7 @@ class SinsNode {
   CheckpointClock clock_;
   std::function<void(const Checkpoint&)> checkpoint_;
   bool resuming_ = false;  ///< restored, and no batch after the checkpoint's taken yet
+  std::uint64_t skipped_after_restore_ = 0;
   std::int64_t last_aligning_ns_ = 0;
   std::int64_t alignment_logged_ns_ = 0;  ///< sensor time of the last alignment progress logged
 };

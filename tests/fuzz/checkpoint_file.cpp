@@ -2,7 +2,9 @@
 // restarting SINS or fusion reads it, and the state it carries read into each node. The
 // envelope's CRC-32 stops nearly every mutation of a file, so an input whose first byte is odd
 // is taken as a state instead, wrapped in a sound envelope: the state reader sees arbitrary
-// bytes too. Bad input is refused with its reason, never a crash or an allocation beyond it.
+// bytes too. A state taken up is then run on: a batch for the SINS, a read and a drive reading
+// for the fusion. Bad input is refused with its reason, never a crash or an allocation beyond
+// it.
 #include "../../services/common/checkpoint_file.hpp"
 
 #include <cstddef>
@@ -12,6 +14,7 @@
 #include "../../services/nodes/fusion_node.hpp"
 #include "../../services/nodes/sins_node.hpp"
 #include "input_file.hpp"
+#include "monorail/adapters/dds/convert.hpp"
 
 namespace {
 
@@ -25,6 +28,30 @@ const navigation::TrackMap& map() {
   return track;
 }
 
+/// A standing IMU's batch of ten samples at 100 Hz, from `t0_ns`.
+void runSins(nodes::SinsNode& sins, const std::string& crane_id, std::int64_t t0_ns) {
+  std::vector<navigation::ImuSample> samples;
+  for (int i = 1; i <= 10; ++i) {
+    samples.push_back({t0_ns + i * 10'000'000, {0.0, 0.0, 7.3e-7}, {0.0, 0.0, 0.0981}});
+  }
+  std::vector<monorail_ImuIncrement> storage;
+  monorail_ImuBatch batch{};
+  dds::toDds(crane_id, 1'000'000, samples, 0, storage, batch);
+  sins.onBatch(batch);
+}
+
+void runFusion(nodes::FusionNode& fusion, const std::string& crane_id) {
+  monorail_RfidRead read{};
+  dds::toDds(crane_id, 1'000'000, {1'000'000'000, 1, "E28011606000000000000001", 1, -50.0}, read);
+  fusion.onRead(read);
+  navigation::DriveReading reading;
+  reading.t_ns = 1'000'000'000;
+  reading.encoder_count = 12345;
+  monorail_DriveState drive{};
+  dds::toDds(crane_id, 1'000'000, reading, drive);
+  fusion.onDrive(drive);
+}
+
 void restoreInto(const nodes::Checkpoint& checkpoint) {
   nodes::Report report;
   navigation::TrackNavigatorConfig navigator;
@@ -32,10 +59,10 @@ void restoreInto(const nodes::Checkpoint& checkpoint) {
   nodes::SinsNode sins(
       {checkpoint.crane_id, navigator, 20, checkpoint.fingerprint}, map(), report,
       [](const monorail_NavState&) {}, [](std::uint64_t) {});
-  static_cast<void>(sins.restore(checkpoint));
+  if (sins.restore(checkpoint)) runSins(sins, checkpoint.crane_id, checkpoint.t_ns);
   nodes::FusionNode fusion({checkpoint.crane_id, navigator, 10.0, checkpoint.fingerprint}, map(),
                            report, {});
-  static_cast<void>(fusion.restore(checkpoint));
+  if (fusion.restore(checkpoint)) runFusion(fusion, checkpoint.crane_id);
 }
 
 }  // namespace

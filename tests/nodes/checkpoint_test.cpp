@@ -272,6 +272,30 @@ TEST(CheckpointTest, TheFusionAnswersUpdatesComputedAgainWithTheCorrectionsItSen
   EXPECT_GT(pair.corrections_.size(), corrections_before);
 }
 
+// GIVEN a fusion restored from a checkpoint
+// WHEN the SINS's next update is far beyond it (the fusion was away longer than the history)
+// THEN it takes none of that run's updates, publishing no pose, and says why.
+TEST(CheckpointTest, AFusionWhoseCheckpointTheSinsHasLeftFarBehindTakesNoneOfItsUpdates) {
+  const Pair& reference = uninterrupted();
+  const CraneRun& run = simulatedRun();
+  const Checkpoint& checkpoint = reference.fusion_checkpoints_[20];
+  Report report;
+  std::size_t poses = 0;
+  FusionNode fusion({kCrane, run.config, 10.0, kFingerprint}, run.map, report,
+                    {[](const monorail_NavCorrection&) {},
+                     [&](const monorail_FusedPose&) { ++poses; }, [](const monorail_RailFix&) {}});
+  ASSERT_TRUE(fusion.restore(checkpoint));
+  for (std::size_t i = 0; i < reference.states_.size(); ++i) {
+    if (reference.state_sequences_[i] <= checkpoint.sequence + 1000) continue;
+    fusion.onState(*dds::decode<monorail_NavState>(reference.states_[i]).value());
+  }
+  EXPECT_EQ(poses, 0u);
+  EXPECT_NE(report.lastError().find("an update of a run whose alignment was not seen"),
+            std::string::npos)
+      << report.lastError();
+  EXPECT_GT(report.samples_rejected, 100u);
+}
+
 TEST(CheckpointTest, AStateOfAnotherCraneConfigurationOrKindIsRefusedSayingWhich) {
   const Pair& reference = uninterrupted();
   const CraneRun& run = simulatedRun();
@@ -324,6 +348,25 @@ TEST(CheckpointTest, AStateThatDoesNotReadIsRefusedWholeAndTheNodeGoesOnAsItWas)
   EXPECT_EQ(refused.error().message, "the SINS's state does not read: bytes left over");
   pair.feedAll(run);
   EXPECT_EQ(pair.states_, uninterrupted().states_);
+}
+
+// The fingerprint tells another survey; were it to miss one, the state's own checks refuse a
+// pass detector with another number of tags, which would index past its arrays.
+TEST(CheckpointTest, AStateImpossibleForItsNodeIsRefusedSayingWhat) {
+  const CraneRun& run = simulatedRun();
+  const Checkpoint& checkpoint = uninterrupted().fusion_checkpoints_[10];
+  const navigation::TrackMap untagged =
+      navigation::TrackMap::build(
+          {{0.0, run.map.position(0.0, 0.0, 0.0)}, {500.0, run.map.position(500.0, 0.0, 0.0)}}, {})
+          .value();
+  Report report;
+  FusionNode fusion({kCrane, run.config, 10.0, kFingerprint}, untagged, report, {});
+  auto refused = fusion.restore(checkpoint);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find(
+                "an impossible state: the pass detector's tags, of another survey"),
+            std::string::npos)
+      << refused.error().message;
 }
 
 TEST(StateArchiveTest, AContainerClaimingMoreElementsThanBytesLeftStopsTheReader) {

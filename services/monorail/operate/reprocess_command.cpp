@@ -268,7 +268,6 @@ class Chain {
 struct Start {
   std::optional<std::uint64_t> first_run_id;
   std::optional<std::pair<nodes::Checkpoint, nodes::Checkpoint>> checkpoints;  ///< SINS, fusion
-  std::uint64_t checkpoint_log_time_ns = 0;  ///< the later of the pair at the recorder
 };
 
 bool isNoPose(const std::vector<std::uint8_t>& cdr) {
@@ -277,7 +276,7 @@ bool isNoPose(const std::vector<std::uint8_t>& cdr) {
 }
 
 /// Whether a recorded output came after the checkpoint reprocessing started from: a state,
-/// correction or pose by its update's number, a fix by when it came.
+/// correction or pose by its update's number, a fix by the update that judged it.
 bool afterCheckpoint(const std::string& topic, const mcap::Message& m, const Start& start) {
   if (!start.checkpoints) return true;
   const nodes::Checkpoint& at = start.checkpoints->first;
@@ -296,7 +295,8 @@ bool afterCheckpoint(const std::string& topic, const mcap::Message& m, const Sta
     auto p = dds::decode<monorail_FusedPose>(m.data);
     return p && later(p.value()->run_id, p.value()->sequence_number);
   }
-  return m.log_time_ns > start.checkpoint_log_time_ns;
+  auto f = dds::decode<monorail_RailFix>(m.data);
+  return f && f.value()->applied_t_ns > at.t_ns;
 }
 
 /// The recorded outputs of the crane, by topic, in the order received; from a checkpoint,
@@ -490,9 +490,9 @@ bool holdsRunStart(const mcap::Contents& capture, const Channels& channels, std:
   return false;
 }
 
-/// The crane's recorded checkpoints that fit its configuration, with when each came.
+/// The crane's recorded checkpoints that fit its configuration, in the order received.
 struct RecordedCheckpoints {
-  std::vector<std::pair<nodes::Checkpoint, std::uint64_t>> sins, fusion;
+  std::vector<nodes::Checkpoint> sins, fusion;
   std::size_t refused = 0;
   std::string last_refusal;
 };
@@ -522,7 +522,7 @@ RecordedCheckpoints recordedCheckpoints(const mcap::Contents& capture, const std
     }
     auto& list =
         checkpoint.value().kind == nodes::CheckpointKind::kSins ? found.sins : found.fusion;
-    list.emplace_back(std::move(checkpoint).value(), m.log_time_ns);
+    list.push_back(std::move(checkpoint).value());
   }
   return found;
 }
@@ -585,16 +585,16 @@ navigation::Result<Start> startOf(const mcap::Contents& capture, const Channels&
                                   std::optional<std::uint64_t> first_run_id) {
   const std::string& crane = settings.crane_id;
   if (!first_run_id || holdsRunStart(capture, channels, *first_run_id)) {
-    return Start{first_run_id, std::nullopt, 0};
+    return Start{first_run_id, std::nullopt};
   }
   const RecordedCheckpoints found = recordedCheckpoints(capture, crane, settings.fingerprint);
   const Coverage coverage = coverageOf(capture, channels);
   const double delay_s = settings.fusion.navigator.odometer.delay_s;
-  for (const auto& [sins, sins_time] : found.sins) {
+  for (const nodes::Checkpoint& sins : found.sins) {
     if (!continuesFrom(coverage, sins, delay_s)) continue;
-    for (const auto& [fusion, fusion_time] : found.fusion) {
+    for (const nodes::Checkpoint& fusion : found.fusion) {
       if (fusion.run_id != sins.run_id || fusion.sequence != sins.sequence) continue;
-      return Start{std::nullopt, std::make_pair(sins, fusion), std::max(sins_time, fusion_time)};
+      return Start{std::nullopt, std::make_pair(sins, fusion)};
     }
   }
   std::string why = "the capture starts after the SINS's run began (its first sample at " +

@@ -43,6 +43,7 @@ class ImuSampleChecker {
   template <typename Archive>
   void archive(Archive& a) {
     a(period_ns_, last_t_ns_);
+    a.require(!period_ns_ || *period_ns_ > 0, "the sample checker's period");
   }
 
  private:

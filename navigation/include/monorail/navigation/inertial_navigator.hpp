@@ -69,6 +69,8 @@ class InertialNavigator {
     if (!aligned) strapdown_.reset();
     if (aligned && !strapdown_) emplaceStrapdown(EarthNavState{});
     if (strapdown_) a(*strapdown_);
+    a.require(sample_period_ns_ >= 0 && (!strapdown_ || sample_period_ns_ > 0),
+              "the navigator's sample period");
   }
 
  private:

@@ -44,6 +44,8 @@ class InterpolatingCompensator {
   template <typename Archive>
   void archive(Archive& a) {
     a(window_, started_);
+    a.require(window_.size() <= static_cast<std::size_t>(2 * lookahead_ + 1),
+              "the interpolation's window");
   }
 
  private:

@@ -77,6 +77,12 @@ class RfidPassDetector {
   template <typename Archive>
   void archive(Archive& a) {
     a(open_, unknown_reported_, read_this_pass_, passed_, fixes_, events_);
+    a.require(read_this_pass_.size() == map_.tags().size() && passed_.size() == map_.tags().size(),
+              "the pass detector's tags, of another survey");
+    for (const auto& [epc, burst] : open_) {
+      a.require(map_.findTag(epc) != nullptr && !burst.samples.empty(),
+                "a pass under way of no surveyed tag, or of no read");
+    }
   }
 
  private:

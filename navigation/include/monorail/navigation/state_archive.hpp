@@ -7,8 +7,10 @@
 // configuration first, then its state read into it.
 //
 // The bytes are little-endian on any host, doubles as their IEEE 754 bits, so a checkpoint
-// reads back bit for bit. The reader refuses bytes that end early, or a container claiming
-// more elements than bytes are left, and never allocates more than it was given.
+// reads back bit for bit. The reader refuses bytes that end early, a container claiming more
+// elements than bytes are left, and a state its type's `require` finds impossible (an index
+// past its array, say); a container grows an element at a time as its bytes are read, so what
+// it allocates stays in proportion to what it was given.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
@@ -33,6 +35,13 @@ class StateArchive {
   template <typename... Values>
   void operator()(Values&... values) {
     (visit(values), ...);
+  }
+  /// What a state read must satisfy before its object may run on it; `what` names it. The
+  /// writer writes only states that do.
+  void require(bool holds, const char* what) {
+    if constexpr (Archive::kReads) {
+      if (!holds) self().fail(std::string("an impossible state: ") + what);
+    }
   }
 
  private:
@@ -92,11 +101,15 @@ class StateArchive {
   void visit(std::vector<bool>& flags) {
     std::uint64_t size = flags.size();
     self().size(size);
-    flags.resize(size);
-    for (std::size_t i = 0; i < flags.size(); ++i) {
-      bool flag = flags[i];
-      visit(flag);
-      flags[i] = flag;
+    if constexpr (Archive::kReads) {
+      flags.clear();
+      for (std::uint64_t i = 0; i < size && self().ok(); ++i) {
+        bool flag = false;
+        visit(flag);
+        flags.push_back(flag);
+      }
+    } else {
+      for (bool flag : flags) visit(flag);
     }
   }
   template <typename T>
@@ -120,8 +133,12 @@ class StateArchive {
   void sequence(Sequence& elements) {
     std::uint64_t size = elements.size();
     self().size(size);
-    elements.resize(size);
-    for (auto& element : elements) visit(element);
+    if constexpr (Archive::kReads) {
+      elements.clear();
+      for (std::uint64_t i = 0; i < size && self().ok(); ++i) visit(elements.emplace_back());
+    } else {
+      for (auto& element : elements) visit(element);
+    }
   }
   /// Written in the map's order; read back by inserting, whatever order it was written in.
   template <typename Map>
@@ -161,6 +178,7 @@ class StateWriter : public StateArchive<StateWriter> {
   }
   void size(std::uint64_t n) { integer(n); }
   bool ok() const { return true; }
+  void fail(const std::string&) {}
 
  private:
   std::vector<std::uint8_t>& bytes_;
@@ -203,6 +221,11 @@ class StateReader : public StateArchive<StateReader> {
   /// Whether every byte was read: a state shorter than its bytes is of another layout.
   bool finished() const { return ok() && offset_ == size_; }
   std::size_t offset() const { return offset_; }
+  /// Stops the reader; the first reason is kept, with where it was found.
+  void fail(const std::string& why) {
+    if (ok()) error_ = why + " (byte " + std::to_string(offset_) + ")";
+    offset_ = size_;
+  }
 
  private:
   bool take(std::size_t n) {
@@ -210,10 +233,6 @@ class StateReader : public StateArchive<StateReader> {
     if (n <= size_ - offset_) return true;
     fail("the state ends early");
     return false;
-  }
-  void fail(const std::string& why) {
-    if (ok()) error_ = why + " (byte " + std::to_string(offset_) + ")";
-    offset_ = size_;
   }
 
   const std::uint8_t* bytes_;

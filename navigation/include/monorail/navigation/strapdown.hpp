@@ -113,6 +113,7 @@ class Strapdown {
   template <typename Archive>
   void archive(Archive& a) {
     a(state_, corrector_, last_sample_end_ns_, pending_, dtheta_, dv_);
+    a.require(pending_ >= 0 && pending_ < subsamples_, "the strapdown's pending sub-samples");
     if (interpolator_) a(*interpolator_);
   }
 
