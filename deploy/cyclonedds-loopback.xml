@@ -20,5 +20,18 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <!-- A reliable keep-all writer holds what a reader has not acknowledged. Cyclone makes it
+         wait once that passes a watermark, 30 kB at first by default, and a killed process's
+         readers acknowledge nothing until its lease ends (10 s): every writer to it stood
+         still that long (measured: a simulated crane frozen 10 s after its SINS was killed,
+         then parked 1.36 m short). 8 MB holds several seconds of every topic of a crane, and
+         bounds what a writer keeps for its slowest reader. -->
+    <Internal>
+      <Watermarks>
+        <WhcHigh>8MB</WhcHigh>
+        <WhcHighInit>8MB</WhcHighInit>
+        <WhcAdaptive>false</WhcAdaptive>
+      </Watermarks>
+    </Internal>
   </Domain>
 </CycloneDDS>

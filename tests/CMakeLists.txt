@@ -143,6 +143,12 @@ if(NOT MONORAIL_INSTRUMENTED)
   set_tests_properties(dds_lossy_links PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 180
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  # Two cranes beside a busy loop on each core: no false claim, late advice seen and stood on
+  # (tests/dds/hog-test; with the run without the hog beside it, a command of its own).
+  add_test(NAME dds_two_cranes_beside_a_cpu_hog COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/hog-test --hog-only --domain 37)
+  set_tests_properties(dds_two_cranes_beside_a_cpu_hog PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 300
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
   # The dispatch client example (deploy/examples/dispatch-client/) against one crane's services.
   add_test(NAME dds_dispatch_client_example
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/dispatch-example-test 19)
