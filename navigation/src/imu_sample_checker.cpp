@@ -33,6 +33,11 @@ std::optional<ImuRejection> ImuSampleChecker::check(const ImuSample& sample) {
   }
   std::optional<std::int64_t> interval_ns;
   if (last_t_ns_) {
+    if (!timesWithin(sample.t_ns, *last_t_ns_, kStateSpan_ns)) {
+      return ImuRejection{ImuFault::kGap, "an interval of more than an hour, from " +
+                                              std::to_string(*last_t_ns_) + " ns to " +
+                                              std::to_string(sample.t_ns) + " ns"};
+    }
     interval_ns = sample.t_ns - *last_t_ns_;
     if (period_ns_ && static_cast<double>(*interval_ns) >
                           limits_.max_gap_periods * static_cast<double>(*period_ns_)) {

@@ -87,6 +87,16 @@ Result<std::optional<InertialOutput>> InertialNavigator::align(const ImuSample& 
   return std::optional<InertialOutput>{InertialOutput{aligned.value(), std::nullopt}};
 }
 
+bool InertialNavigator::timesNear(std::int64_t t_ns) const {
+  const auto near = [&](const ImuSample& sample) {
+    return timesWithin(sample.t_ns, t_ns, kStateSpan_ns);
+  };
+  return std::all_of(queue_.begin(), queue_.end(), near) &&
+         std::all_of(alignment_window_.begin(), alignment_window_.end(), near) &&
+         timesWithin(last_update_ns_, t_ns, kStateSpan_ns) &&
+         (!strapdown_ || timesWithin(strapdown_->state().t_ns, t_ns, kStateSpan_ns));
+}
+
 void InertialNavigator::emplaceStrapdown(const EarthNavState& initial) {
   if (config_.compensation == TrackNavigatorConfig::Compensation::kInterpolated) {
     strapdown_.emplace(InterpolatedCompensation{config_.lookahead}, initial, calibration_);

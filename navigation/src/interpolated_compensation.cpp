@@ -1,6 +1,7 @@
 #include "monorail/navigation/interpolated_compensation.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 
 namespace monorail::navigation {
@@ -111,6 +112,12 @@ std::vector<InterpolatingCompensator::Compensated> InterpolatingCompensator::pus
   }
   started_ = true;
   return out;
+}
+
+bool InterpolatingCompensator::timesWithin(std::int64_t t_ns, std::uint64_t span_ns) const {
+  return std::all_of(window_.begin(), window_.end(), [&](const Entry& entry) {
+    return navigation::timesWithin(entry.sample.t_ns, t_ns, span_ns);
+  });
 }
 
 }  // namespace monorail::navigation

@@ -117,7 +117,9 @@ void SinsNode::onSample(const navigation::ImuSample& sample, std::uint64_t seque
   // hundred ppm short of twice the period learnt; what is left after bridging is then within
   // half a period of one, and the sample is taken.
   const std::int64_t missing =
-      std::llround(static_cast<double>(sample.t_ns - last_sample_.t_ns) / period) - 1;
+      std::llround((static_cast<double>(sample.t_ns) - static_cast<double>(last_sample_.t_ns)) /
+                   static_cast<double>(period)) -
+      1;
   if (missing > settings_.max_bridged_samples) {
     report_.error(at + ": too long to bridge, aligning anew");
     restart();

@@ -61,6 +61,12 @@ class SinsNode {
   void archive(Archive& a) {
     a(*navigator_, checker_, last_sample_, late_corrections_, run_id_, sequence_, batch_sequence_,
       corrected_through_, last_aligning_ns_, alignment_logged_ns_, clock_);
+    a.require(!checker_.lastTime_ns() ||
+                  (*checker_.lastTime_ns() == last_sample_.t_ns &&
+                   (!navigator_->aligned() ||
+                    navigation::timesWithin(navigator_->state().t_ns, last_sample_.t_ns,
+                                            navigation::kStateSpan_ns))),
+              "the SINS's last sample, far from its state");
   }
 
  private:

@@ -382,10 +382,25 @@ TEST(StateArchiveTest, AContainerClaimingMoreElementsThanBytesLeftStopsTheReader
   EXPECT_EQ(reader.error(), "a container claims 1000000000000 elements with 0 bytes left (byte 8)");
 }
 
+// Every signed 64-bit value of a state is a time in ns: one beyond +-2^61 ns would overflow
+// the difference with another (found by fuzzing the checkpoint file).
+TEST(StateArchiveTest, ATimeBeyondSeventyThreeYearsStopsTheReader) {
+  std::vector<std::uint8_t> bytes;
+  navigation::StateWriter writer(bytes);
+  std::int64_t far = std::numeric_limits<std::int64_t>::min() + 199;
+  writer(far);
+  std::int64_t read = 1;
+  navigation::StateReader reader(bytes.data(), bytes.size());
+  reader(read);
+  EXPECT_FALSE(reader.ok());
+  EXPECT_EQ(read, 0);
+  EXPECT_EQ(reader.error(), "a time of -9223372036854775609 ns, beyond +-2^61 ns (byte 0)");
+}
+
 TEST(StateArchiveTest, DoublesOptionalsAndMapsReadBackBitForBit) {
   std::vector<double> values{0.1, -0.0, std::numeric_limits<double>::denorm_min(),
                              std::numeric_limits<double>::quiet_NaN()};
-  std::optional<std::map<std::string, std::int64_t>> map{{{"a", -1}, {"b", 1LL << 62}}};
+  std::optional<std::map<std::string, std::int64_t>> map{{{"a", -1}, {"b", 1LL << 60}}};
   Eigen::Quaterniond q(0.5, -0.5, 0.5, 0.5);
   std::vector<std::uint8_t> bytes;
   navigation::StateWriter writer(bytes);

@@ -17,6 +17,17 @@ inline double secondsFromNanoseconds(std::int64_t t_ns) {
   return static_cast<double>(t_ns) / kNanosecondsPerSecond;
 }
 
+/// Whether two sensor times lie within `span_ns` of each other, for any two (their difference
+/// taken unsigned, where a signed one would overflow).
+inline bool timesWithin(std::int64_t a_ns, std::int64_t b_ns, std::uint64_t span_ns) {
+  const auto a = static_cast<std::uint64_t>(a_ns);
+  const auto b = static_cast<std::uint64_t>(b_ns);
+  return (a_ns >= b_ns ? a - b : b - a) <= span_ns;
+}
+/// An hour: what the times of a state taken up from a checkpoint may span (it holds seconds of
+/// samples), and the longest interval between two samples that is not a gap.
+inline constexpr std::uint64_t kStateSpan_ns = 3'600'000'000'000;
+
 /// Its state, for a checkpoint (state_archive.hpp).
 template <typename Archive>
 void archive(Archive& a, ImuSample& s) {

@@ -38,6 +38,8 @@ class ImuSampleChecker {
   /// nullopt when the sample is accepted (and becomes the new reference), else why not.
   std::optional<ImuRejection> check(const ImuSample& sample);
   std::optional<std::int64_t> samplePeriod_ns() const { return period_ns_; }
+  /// The last accepted sample's time.
+  std::optional<std::int64_t> lastTime_ns() const { return last_t_ns_; }
 
   /// Its state, for a checkpoint (state_archive.hpp): what its configuration does not give.
   template <typename Archive>

@@ -71,9 +71,12 @@ class InertialNavigator {
     if (strapdown_) a(*strapdown_);
     a.require(sample_period_ns_ >= 0 && (!strapdown_ || sample_period_ns_ > 0),
               "the navigator's sample period");
+    a.require(timesNear(last_sample_ns_), "the navigator's samples' times");
   }
 
  private:
+  /// Whether every time it holds lies within kStateSpan_ns of `t_ns`.
+  bool timesNear(std::int64_t t_ns) const;
   /// The strapdown of the configured compensation, starting at `initial`.
   void emplaceStrapdown(const EarthNavState& initial);
   void notePeriod(const ImuSample& sample);

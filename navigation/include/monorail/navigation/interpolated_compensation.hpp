@@ -28,6 +28,8 @@ class InterpolatingCompensator {
   explicit InterpolatingCompensator(int lookahead);
 
   int lookahead() const { return lookahead_; }
+  /// Whether every sample in the window lies within `span_ns` of `t_ns`.
+  bool timesWithin(std::int64_t t_ns, std::uint64_t span_ns) const;
   /// Adds a sample that is only context, already integrated elsewhere (the end of an
   /// alignment window): it is never returned.
   void addHistory(const ImuSample& sample);

@@ -10,7 +10,10 @@
 // reads back bit for bit. The reader refuses bytes that end early, a container claiming more
 // elements than bytes are left, and a state its type's `require` finds impossible (an index
 // past its array, say); a container grows an element at a time as its bytes are read, so what
-// it allocates stays in proportion to what it was given.
+// it allocates stays in proportion to what it was given. The states' signed 64-bit values are
+// all sensor times (or periods) in ns: the reader refuses one beyond +-2^61 ns (73 years), so
+// that the difference of any two it read fits (found by fuzzing: a time near -2^63 overflowed
+// the SINS's alignment clock).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
@@ -205,6 +208,14 @@ class StateReader : public StateArchive<StateReader> {
     }
     offset_ += sizeof(T);
     value = static_cast<T>(bits);
+    if constexpr (std::is_same_v<T, std::int64_t>) {
+      constexpr std::int64_t kLatest_ns = std::int64_t{1} << 61;
+      if (value < -kLatest_ns || value > kLatest_ns) {
+        offset_ -= sizeof(T);
+        fail("a time of " + std::to_string(value) + " ns, beyond +-2^61 ns");
+        value = 0;
+      }
+    }
   }
   /// A container's element count: each element takes at least one byte, so a count beyond
   /// the bytes left is corrupt.

@@ -114,7 +114,14 @@ class Strapdown {
   void archive(Archive& a) {
     a(state_, corrector_, last_sample_end_ns_, pending_, dtheta_, dv_);
     a.require(pending_ >= 0 && pending_ < subsamples_, "the strapdown's pending sub-samples");
-    if (interpolator_) a(*interpolator_);
+    a.require(state_.t_ns <= last_sample_end_ns_ &&
+                  timesWithin(state_.t_ns, last_sample_end_ns_, kStateSpan_ns),
+              "the strapdown's times");
+    if (interpolator_) {
+      a(*interpolator_);
+      a.require(interpolator_->timesWithin(state_.t_ns, kStateSpan_ns),
+                "the interpolation's times, far from the state's");
+    }
   }
 
   /// Adds one sample; returns the update when it completes a group of N.
