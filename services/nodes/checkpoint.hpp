@@ -54,12 +54,14 @@ Checkpoint checkpointOf(Node& node, Checkpoint envelope) {
   return envelope;
 }
 
-/// Reads a checkpoint's state into `scratch` and, once it reads whole, into `node`: a state
-/// that does not read leaves `node` as it was. The error names `whose` state it is.
+/// Takes a checkpoint that fits (checkFits) into `node`: its state read first into `scratch`,
+/// a node of the same settings, and once it reads whole into `node`, so that a state that does
+/// not read leaves `node` as it was. The error names `whose` state it is.
 template <typename Node>
-navigation::Result<navigation::Success> readStateInto(Node& scratch, Node& node,
-                                                      const Checkpoint& checkpoint,
-                                                      const std::string& whose) {
+navigation::Result<navigation::Success> readStateInto(
+    Node& scratch, Node& node, const Checkpoint& checkpoint, CheckpointKind kind,
+    const std::string& crane_id, std::uint64_t fingerprint, const std::string& whose) {
+  if (auto fits = checkFits(checkpoint, kind, crane_id, fingerprint); !fits) return fits;
   for (Node* target : {&scratch, &node}) {
     navigation::StateReader reader(checkpoint.state.data(), checkpoint.state.size());
     target->archive(reader);

@@ -132,12 +132,13 @@ void FusionNode::takeCheckpoint(std::int64_t t_ns) {
 }
 
 navigation::Result<navigation::Success> FusionNode::restore(const Checkpoint& checkpoint) {
-  auto fits =
-      checkFits(checkpoint, CheckpointKind::kFusion, settings_.crane_id, settings_.fingerprint);
-  if (!fits) return fits;
   Report scratch_report;
   FusionNode scratch(settings_, map_, scratch_report, {});
-  if (auto read = readStateInto(scratch, *this, checkpoint, "the fusion's"); !read) return read;
+  if (auto read = readStateInto(scratch, *this, checkpoint, CheckpointKind::kFusion,
+                                settings_.crane_id, settings_.fingerprint, "the fusion's");
+      !read) {
+    return read;
+  }
   sent_.clear();
   resuming_ = true;
   report_.degraded = navigation::excluded(odometer_);

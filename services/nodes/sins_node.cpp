@@ -207,13 +207,14 @@ void SinsNode::takeCheckpoint(std::int64_t t_ns) {
 }
 
 navigation::Result<navigation::Success> SinsNode::restore(const Checkpoint& checkpoint) {
-  auto fits =
-      checkFits(checkpoint, CheckpointKind::kSins, settings_.crane_id, settings_.fingerprint);
-  if (!fits) return fits;
   Report scratch_report;
   SinsNode scratch(
       settings_, map_, scratch_report, [](const monorail_NavState&) {}, [](std::uint64_t) {});
-  if (auto read = readStateInto(scratch, *this, checkpoint, "the SINS's"); !read) return read;
+  if (auto read = readStateInto(scratch, *this, checkpoint, CheckpointKind::kSins,
+                                settings_.crane_id, settings_.fingerprint, "the SINS's");
+      !read) {
+    return read;
+  }
   published_.clear();
   resuming_ = true;
   return navigation::Success{};
