@@ -85,9 +85,12 @@ endif()
 gtest_discover_tests(dds_adapter_tests DISCOVERY_MODE PRE_TEST PROPERTIES
   ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
-# The services' nodes (SINS, fusion, advisor) in one process, without DDS.
-add_executable(nodes_tests nodes/nodes_test.cpp nodes/outbox_test.cpp nodes/checkpoint_test.cpp)
-target_link_libraries(nodes_tests PRIVATE monorail_nodes monorail_simulation GTest::gtest_main)
+# The services' nodes (SINS, fusion, advisor) in one process, without DDS, and the services'
+# checkpoint files.
+add_executable(nodes_tests nodes/nodes_test.cpp nodes/outbox_test.cpp nodes/checkpoint_test.cpp
+                           nodes/checkpoint_file_test.cpp)
+target_link_libraries(nodes_tests PRIVATE monorail_nodes monorail_service monorail_simulation
+                                          GTest::gtest_main)
 gtest_discover_tests(nodes_tests DISCOVERY_MODE PRE_TEST)
 
 add_executable(cli_tests cli/compare_synth_cli_test.cpp cli/fuse_cli_test.cpp cli/paper_cli_test.cpp cli/report_cli_test.cpp cli/simulate_cli_test.cpp cli/sins_cli_test.cpp)
@@ -142,6 +145,12 @@ if(NOT MONORAIL_INSTRUMENTED)
   add_test(NAME dds_lossy_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/lossy-test 27)
   set_tests_properties(dds_lossy_links PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 180
+    ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
+  # A reader that takes nothing for 18 s beside a writer far faster: the keep-all queues'
+  # bounds, which side waits, which sample is dropped (tests/dds/bound-test).
+  add_test(NAME dds_keep_all_queues_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dds/bound-test 38)
+  set_tests_properties(dds_keep_all_queues_bounded PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 90
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
   # Two cranes beside a busy loop on each core: no false claim, late advice seen and stood on
   # (tests/dds/hog-test; with the run without the hog beside it, a command of its own).

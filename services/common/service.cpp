@@ -363,9 +363,10 @@ void Status::publish() {
 void Status::logTotals() const {
   spdlog::info(
       "stopping: {} samples in, {} out, {} rejected, {} lost (by their numbers, or dropped), {} "
-      "lost by DDS's count, {} deadlines missed, {} liveliness lost",
+      "lost by DDS's count, {} held back at their writers by a full reader, {} deadlines "
+      "missed, {} liveliness lost",
       samples_in, samples_out, samples_rejected, samples_lost, wire.samples_lost,
-      wire.deadlines_missed, wire.liveliness_lost);
+      wire.samples_rejected, wire.deadlines_missed, wire.liveliness_lost);
 }
 
 void setUpLogging(const std::string& service, const std::string& level) {

@@ -113,10 +113,10 @@ class Status : public nodes::Report {
          Heartbeat heartbeat = Heartbeat::kPublished);
   std::uint64_t bytes_out = 0;  ///< monorail-record: bytes written to the capture
   dds::StatusCounts wire;       ///< the readers' statuses, summed
-  /// Writes one sample and counts it, or logs the failure as the last error.
+  /// Writes one sample and counts it; one not written is counted lost, and logged.
   template <typename T>
   void send(dds::Writer<T>& writer, const T& sample) {
-    if (const std::string failed = writer.write(sample); !failed.empty()) return error(failed);
+    if (const std::string failed = writer.write(sample); !failed.empty()) return lost(1, failed);
     ++samples_out;
   }
   void setState(monorail_ServiceState state);

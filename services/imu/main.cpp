@@ -96,7 +96,7 @@ class BatchPublisher {
     monorail_ImuBatch sample;
     dds::toDds(crane_id_, ++sequence_, batch_, flags_, storage_, sample);
     if (const std::string failed = writer_.write(sample); !failed.empty()) {
-      status_.error(failed);
+      status_.lost(batch_.size(), failed);
     } else {
       status_.samples_out += batch_.size();
     }

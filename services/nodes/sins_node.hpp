@@ -45,6 +45,8 @@ class SinsNode {
 
   /// Changes each time the SINS starts or aligns anew.
   std::uint64_t runId() const { return run_id_; }
+  /// Whether a fusion corrected this run (also before the checkpoint taken up).
+  bool fusionCorrected() const { return corrected_through_ > 0; }
 
   /// Called with a checkpoint after the correction of each update that CheckpointClock names,
   /// while navigating.

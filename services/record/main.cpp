@@ -261,8 +261,12 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
     // a recorder behind the writers must not drop the topics kept to the last 64 (FusedPose,
     // StopAdvisory) from its own queue unseen. A reliable writer's own history still bounds
     // what it can resend; what it cannot, DDS reports as lost, and the recorder counts it.
+    // Bounded ten times deeper than a service's reader (10 s of eight cranes' poses at
+    // 200 Hz): a recorder behind by more (its disk) holds the keep-all writers back, as a slow
+    // service would, and loses from the keep-last ones what their histories no longer hold.
     const dds::Qos reader_qos = dds::endpointQos(info.kind, "*");
     dds_qset_history(reader_qos.get(), DDS_HISTORY_KEEP_ALL, 0);
+    dds::boundReaderHistory(reader_qos, 10 * dds::kReaderHeldSamples);
     t.reader = dds::Entity(dds::check(
         dds_create_reader(participant.handle(), t.topic.handle(), reader_qos.get(), nullptr),
         std::string("creating a reader of ") + info.name));

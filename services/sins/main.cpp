@@ -32,6 +32,9 @@ class Sins {
                      status_) {
     correction_wait_.attach(corrections_.handle());
     checkpoints_.serve(node_);
+    // Restarted mid-run, it waits for the fusion that corrected the run, restarting beside it,
+    // before the updates it computes again: uncorrected, they would not be the ones it answered.
+    fusion_seen_ = node_.fusionCorrected();
   }
 
   /// Batches and their reader's statuses wake the service's thread.

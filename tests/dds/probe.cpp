@@ -16,6 +16,12 @@
 //                  way: t_ns,chainage_m,sigma_chainage_m,speed_mps,protection_level_m)
 //   monorail-probe --config F reads [--seconds S]   (every RfidRead of the crane, the same
 //                  way: sequence,t_ns,epc,antenna,rssi_dbm,taken_ns)
+//   monorail-probe --config F flood-imu --count N   (N batches of the crane as fast as the
+//                  writer takes them: written=, lost=, not_sent= the sequence numbers whose
+//                  write failed)
+//   monorail-probe --config F hold-imu --seconds S   (a reader of the crane's batches that takes
+//                  nothing for S seconds, then all until 3 s without one: taken=, missing= the
+//                  sequence numbers skipped, held_back= the samples its full history refused)
 //   monorail-probe --config F discover [--seconds S]   (the other participants' writers of the
 //                  project's topics it discovers: what a participant without credentials sees)
 #include <array>
@@ -231,6 +237,65 @@ void printPoses(dds::Participant& participant, const std::string& crane, service
                                 });
 }
 
+/// Batches of ten samples, numbered 1..count, written at once: a producer far faster than
+/// its reader.
+void floodImu(dds::Participant& participant, const std::string& crane, int count) {
+  dds::Writer<monorail_ImuBatch> writer(participant, crane);
+  service::Status status(participant, "monorail-probe", crane);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (writer.matchedReaders() == 0 && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::vector<monorail_ImuIncrement> storage;
+  monorail_ImuBatch batch{};
+  std::string not_sent;
+  for (int k = 1; k <= count; ++k) {
+    std::vector<navigation::ImuSample> samples;
+    for (int j = 0; j < 10; ++j) {
+      samples.push_back(
+          {(k * 10LL + j) * 10'000'000, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 0.098)});
+    }
+    dds::toDds(crane, static_cast<std::uint64_t>(k), samples, monorail_IMU_STATUS_OK, storage,
+               batch);
+    const std::uint64_t lost_before = status.samples_lost;
+    status.send(writer, batch);
+    if (status.samples_lost != lost_before) not_sent += std::to_string(k) + " ";
+  }
+  static_cast<void>(dds_wait_for_acks(writer.handle(), DDS_SECS(30)));
+  std::printf("written=%llu\nlost=%llu\nnot_sent=%s\n",
+              static_cast<unsigned long long>(status.samples_out),
+              static_cast<unsigned long long>(status.samples_lost), not_sent.c_str());
+}
+
+/// The crane's batches through the services' reader, taken only after `hold_s`.
+void holdImu(dds::Participant& participant, const std::string& crane, double hold_s) {
+  dds::Reader<monorail_ImuBatch> reader(participant, crane);
+  std::this_thread::sleep_for(std::chrono::duration<double>(hold_s));
+  dds::StatusCounts counts;
+  std::uint64_t taken = 0;
+  std::uint64_t last = 0;
+  std::string missing;
+  auto last_sample = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - last_sample < std::chrono::seconds(3)) {
+    reader.updateStatus(counts);
+    const int n =
+        reader.takeAll([&](const monorail_ImuBatch& batch, const dds_sample_info_t& info) {
+          if (!info.valid_data) return;
+          for (std::uint64_t k = last + 1; k < batch.sequence_number; ++k) {
+            missing += std::to_string(k) + " ";
+          }
+          last = batch.sequence_number;
+          ++taken;
+        });
+    if (n > 0) last_sample = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  reader.updateStatus(counts);
+  std::printf("taken=%llu\nlast=%llu\nmissing=%s\nheld_back=%llu\n",
+              static_cast<unsigned long long>(taken), static_cast<unsigned long long>(last),
+              missing.c_str(), static_cast<unsigned long long>(counts.samples_rejected));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -242,13 +307,17 @@ int main(int argc, char** argv) {
   unsigned long long min_rejected = 0;
   unsigned long long min_noticed = 0;
   unsigned long long min_in = 0;
+  int count = 1000;
   CLI::App& app = startup.app();
   app.add_option("mode", mode,
                  "garbage-imu, garbage-rfid, garbage-pose, pose, status, advisory, discover, "
-                 "imu-batches, poses, reads")
+                 "imu-batches, poses, reads, flood-imu, hold-imu")
       ->required()
       ->check(CLI::IsMember({"garbage-imu", "garbage-rfid", "garbage-pose", "pose", "status",
-                             "advisory", "discover", "imu-batches", "poses", "reads"}));
+                             "advisory", "discover", "imu-batches", "poses", "reads", "flood-imu",
+                             "hold-imu"}));
+  app.add_option("--count", count, "with flood-imu: how many batches")
+      ->check(CLI::Range(1, 1'000'000));
   app.add_option("--service", service_name, "with status: whose");
   app.add_option("--seconds", seconds, "how long to wait")->check(CLI::Range(0.1, 600.0));
   app.add_option("--chainage", chainage_m, "with pose: where");
@@ -269,6 +338,8 @@ int main(int argc, char** argv) {
     if (mode == "imu-batches") return printImuBatches(participant, crane, startup, seconds);
     if (mode == "poses") return printPoses(participant, crane, startup, seconds);
     if (mode == "reads") return printReads(participant, crane, startup, seconds);
+    if (mode == "flood-imu") return floodImu(participant, crane, count);
+    if (mode == "hold-imu") return holdImu(participant, crane, seconds);
     if (mode == "status") {
       found = waitFor<monorail_ServiceStatus>(
           participant, "", startup, seconds,

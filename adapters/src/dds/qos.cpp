@@ -1,4 +1,4 @@
-#include "monorail/adapters/dds/topics.hpp"
+#include "monorail/adapters/dds/endpoints.hpp"
 
 namespace monorail::dds {
 
@@ -66,8 +66,9 @@ Qos topicQos(TopicKind kind) {
   // before its write fails: samples of the navigation's inputs are never dropped.
   dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
   if (table.history_depth == 0) {
-    // Unbounded: bounding the queues (resource limits) was tried and stalled the lockstep of
-    // the SINS and the fusion in write timeouts. A producer faster than its consumers queues.
+    // Bounded at the reader (readerQos) and at the writer (Cyclone's watermark of bytes not
+    // acknowledged, deploy/cyclonedds-*.xml), not here: a writer's resource limits would count
+    // the late joiners' history too.
     dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, 0);
   } else {
     dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, table.history_depth);
@@ -89,6 +90,16 @@ Qos endpointQos(TopicKind kind, const std::string& partition) {
   Qos qos = topicQos(kind);
   if (!partition.empty()) dds_qset_partition1(qos.get(), partition.c_str());
   return qos;
+}
+
+Qos readerQos(TopicKind kind, const std::string& partition) {
+  Qos qos = endpointQos(kind, partition);
+  if (qosOf(kind).history_depth == 0) boundReaderHistory(qos, kReaderHeldSamples);
+  return qos;
+}
+
+void boundReaderHistory(const Qos& qos, int samples) {
+  dds_qset_resource_limits(qos.get(), samples, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
 }
 
 }  // namespace monorail::dds

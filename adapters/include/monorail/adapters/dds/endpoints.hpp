@@ -33,6 +33,8 @@ class Topic {
 /// crane's samples only to that crane's processes; "" is the default partition (the
 /// fleet-wide ServiceStatus), "*" matches every crane's.
 Qos endpointQos(TopicKind kind, const std::string& partition);
+/// endpointQos, for a reader: a keep-all topic's bounded (kReaderHeldSamples).
+Qos readerQos(TopicKind kind, const std::string& partition);
 
 /// What went wrong on the wire, as counted by a reader's or writer's status.
 struct StatusCounts {
@@ -64,9 +66,14 @@ class Writer {
                      std::string("creating a writer of ") + TopicTraits<T>::kName +
                          " in partition '" + partition + "'"));
   }
-  /// Writes one sample; the error text names the topic.
+  /// Writes one sample; the error text names the topic, and a timeout what it waited for.
   std::string write(const T& sample) {
     const dds_return_t code = dds_write(writer_.handle(), &sample);
+    if (code == DDS_RETCODE_TIMEOUT) {
+      return std::string("writing ") + TopicTraits<T>::kName +
+             ": its readers acknowledged too little for the writer's whole wait, and this "
+             "sample is not sent";
+    }
     return code < 0 ? describe(std::string("writing ") + TopicTraits<T>::kName, code) : "";
   }
   /// Writes one sample, telling a full history (the sample not written: a writer that never
@@ -113,7 +120,7 @@ template <typename T>
 class Reader {
  public:
   Reader(const Participant& participant, const std::string& partition) : topic_(participant) {
-    const Qos qos = endpointQos(TopicTraits<T>::kKind, partition);
+    const Qos qos = readerQos(TopicTraits<T>::kKind, partition);
     reader_ =
         Entity(check(dds_create_reader(participant.handle(), topic_.handle(), qos.get(), nullptr),
                      std::string("creating a reader of ") + TopicTraits<T>::kName +

@@ -26,6 +26,16 @@ enum class TopicKind {
 /// The QoS every reader and writer of the topic uses.
 Qos topicQos(TopicKind kind);
 
+/// What a reader of a keep-all topic holds that its service has not taken yet, at most. At the
+/// bound, Cyclone refuses the next sample unacknowledged (the reader's sample-rejected status)
+/// and its writer keeps it and sends it again: nothing is lost while the writer waits (up to
+/// 10 s, past 8 MB not acknowledged; then its write fails). 4000: twice a restarted service's
+/// late-joiner history, 200 s of one crane's batches, 40 s of its states at 100 Hz.
+inline constexpr int kReaderHeldSamples = 4000;
+
+/// A reader's history bounded to `samples` not taken (resource limits).
+void boundReaderHistory(const Qos& qos, int samples);
+
 template <typename T>
 struct TopicTraits;
 
