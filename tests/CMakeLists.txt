@@ -188,9 +188,10 @@ set_tests_properties(device_rfid_file PROPERTIES
   ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")
 
 # Both device edges at once, the reader played by llrpjs on loopback TCP, a simulated run at real
-# time (about 2.5 min; tests/devices/llrp-test): paced, so not under the sanitizers.
+# time (tests/devices/llrp-test): paced, so not under the sanitizers. The short form, past one
+# tag (about 1.5 min); the script's default drives past two (about 2.5 min).
 if(NOT MONORAIL_INSTRUMENTED)
-  add_test(NAME device_llrp_reader COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/llrp-test --domain 31 --port 15084)
+  add_test(NAME device_llrp_reader COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devices/llrp-test --domain 31 --port 15084 --cruise 60)
   set_tests_properties(device_llrp_reader PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300
     ENVIRONMENT "MONORAIL_BIN=${CMAKE_BINARY_DIR}/bin;CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds-loopback.xml")

@@ -69,6 +69,9 @@ class SinsNode {
                     navigation::timesWithin(navigator_->state().t_ns, last_sample_.t_ns,
                                             navigation::kStateSpan_ns))),
               "the SINS's last sample, far from its state");
+    // The run's id is its first sample's time, unsigned: a time as any other.
+    a.require(run_id_ <= static_cast<std::uint64_t>(navigation::kLatestStateTime_ns),
+              "the SINS's run, an id beyond any sensor time");
   }
 
  private:

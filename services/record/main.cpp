@@ -261,7 +261,7 @@ int record(const RecordOptions& options, dds::ShutdownSignals& signals) {
     // a recorder behind the writers must not drop the topics kept to the last 64 (FusedPose,
     // StopAdvisory) from its own queue unseen. A reliable writer's own history still bounds
     // what it can resend; what it cannot, DDS reports as lost, and the recorder counts it.
-    // Bounded ten times deeper than a service's reader (10 s of eight cranes' poses at
+    // Bounded ten times deeper than a service's reader (25 s of eight cranes' poses at
     // 200 Hz): a recorder behind by more (its disk) holds the keep-all writers back, as a slow
     // service would, and loses from the keep-last ones what their histories no longer hold.
     const dds::Qos reader_qos = dds::endpointQos(info.kind, "*");

@@ -3,8 +3,10 @@
 // clock paced at --rate times real time, and drives as crane control would on the StopAdvisory it
 // receives, as long as it comes on time: advice made from IMU samples more than
 // --max-advice-age seconds of the crane's clock old is no advice, and the crane stands until
-// advice is on time again. It judges the navigation against its truth as it goes, and when
-// the crane has stood still at the end of a stop it writes the result and ends.
+// advice is on time again. Before that, once advice is over --supervise-after seconds old, it
+// keeps the crane from running past the target the last advice gave. It judges the navigation
+// against its truth as it goes, and when the crane has stood still at the end of a stop it
+// writes the result and ends.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,8 +32,9 @@ struct SimOptions {
   int batch = 1;
   double max_seconds = 1200.0;
   double settle_s = 5.0;
-  int wait_readers = 1;           ///< of its IMU and RFID topics, before the clock starts
-  double max_advice_age_s = 1.0;  ///< of the crane's clock, from the IMU sample advice reflects
+  int wait_readers = 1;             ///< of its IMU and RFID topics, before the clock starts
+  double max_advice_age_s = 1.0;    ///< of the crane's clock, from the IMU sample advice reflects
+  double supervise_after_s = 0.25;  ///< advice this old: keep short of its target (0: never)
   std::string result_path;
 };
 
@@ -53,7 +56,7 @@ class Sim {
       const simulation::SimulationScenario& scenario, dds::Participant& participant)
       : crane_id_(crane_id),
         options_(options),
-        crane_(scenario, navigation::DriverModelConfig{}, options.seed),
+        crane_(scenario, driver_, options.seed),
         dwell_s_(scenario.motion.start_dwell_s),
         imu_(participant, crane_id_),
         reads_(participant, crane_id_),
@@ -88,6 +91,7 @@ class Sim {
       std::this_thread::sleep_until(start + std::chrono::duration<double>(t_s / options_.rate));
       takeInputs(t_s);
       watchAdviceAge(t_s);
+      superviseDistanceToGo(t_s);
       status_.beat();
       // The services may lag the simulated clock (the alignment takes a while to compute), so
       // the stop is over only after the crane has moved.
@@ -198,8 +202,61 @@ class Sim {
       crane_.command(t_s, 0.0);
     } else {
       if (logged) spdlog::info("advice on time again at t {:.2f} s: following it", t_s);
+      supervised_stand_ = false;
       crane_.command(t_s, last_speed_);
     }
+  }
+
+  /// Crane control's supervision of the advice it has, in the second before it takes it as
+  /// none: the crane goes on at the last speed advised, but never past the target that advice
+  /// gave (its distance to go at its pose, less the crane's own travel since). Once the advice
+  /// is supervise_after_s old, it stands where standing now comes to rest at that target; fresh
+  /// advice releases it. Without it, advice lost just before the braking point ran the crane
+  /// half a metre past its target.
+  void superviseDistanceToGo(double t_s) {
+    if (!limit_m_ || options_.supervise_after_s <= 0.0 || advice_late_ || supervised_stand_) {
+      return;
+    }
+    if (t_s - advice_input_s_ <= options_.supervise_after_s) return;
+    const navigation::Jet now = crane_.truth(t_s);
+    const double to_limit_m = *limit_m_ - now.value;
+    if (to_limit_m > stoppingDistance_m(now.first)) return;
+    supervised_stand_ = true;
+    ++supervised_stands_;
+    if (supervised_stands_ <= 10 || supervised_stands_ % 100 == 0) {
+      spdlog::warn(
+          "advice {:.2f} s old at t {:.2f} s, {:.3f} m before its target: standing so "
+          "as not to pass it ({} times so far)",
+          t_s - advice_input_s_, t_s, to_limit_m, supervised_stands_);
+    }
+    crane_.command(t_s, 0.0);
+  }
+
+  /// The target an advice drives to, as a chainage of the crane's own travel: its distance to go
+  /// from where the crane truly was at the advice's pose. None while it drives to no target.
+  void keepLimitOf(const navigation::StopAdvisory& advisory, double t_s) {
+    using navigation::StopPhase;
+    const bool to_target =
+        advisory.phase == StopPhase::kCruise || advisory.phase == StopPhase::kApproach ||
+        advisory.phase == StopPhase::kBrake || advisory.phase == StopPhase::kCreep;
+    if (!to_target) {
+      limit_m_.reset();
+      return;
+    }
+    const double pose_s = std::min(navigation::secondsFromNanoseconds(advisory.t_ns), t_s);
+    limit_m_ = crane_.truth(pose_s).value + advisory.distance_to_go_m;
+  }
+
+  /// How far the crane, at `speed_mps` now, runs once told to stand: crane control's reaction,
+  /// then its braking within the drive's limits.
+  double stoppingDistance_m(double speed_mps) const {
+    constexpr double kStep_s = 0.01;
+    const navigation::DriverModelConfig& drive = driver_;
+    navigation::DriveState state{speed_mps * drive.reaction_delay_s, speed_mps, 0.0};
+    for (int k = 0; k < 60'000 && state.v_mps > 0.0; ++k) {
+      state = navigation::driveStep(drive, state, 0.0, kStep_s);
+    }
+    return state.s_m;
   }
 
   void takeInputs(double t_s) {
@@ -211,11 +268,12 @@ class Sim {
       if (!advisory) return status_.rejected(advisory.error().message);
       last_speed_ = advisory.value().advised_speed_mps;
       if (a.input_t_ns != 0) advice_input_s_ = navigation::secondsFromNanoseconds(a.input_t_ns);
+      keepLimitOf(advisory.value(), t_s);
       // Dispatch may end the stop (and the advisor go idle) before the crane has come to rest
       // after an overshoot: the stop's last phase is what the run ended in.
       if (advisory.value().phase != navigation::StopPhase::kIdle)
         last_phase_ = advisory.value().phase;
-      if (!advice_late_) crane_.command(t_s, last_speed_);
+      if (!advice_late_ && !supervised_stand_) crane_.command(t_s, last_speed_);
       if (advisory.value().in_tolerance && evaluation_.target) {
         evaluation_.claimed = true;
         const double truth_m = crane_.truth(t_s).value;
@@ -271,6 +329,7 @@ class Sim {
 
   std::string crane_id_;
   SimOptions options_;
+  navigation::DriverModelConfig driver_;  ///< crane control's law, as the simulated crane has it
   simulation::SimulatedCrane crane_;
   double dwell_s_;
   dds::Writer<monorail_ImuBatch> imu_;
@@ -289,6 +348,10 @@ class Sim {
   std::uint64_t drive_sequence_ = 0;
   double last_speed_ = 0.0;
   double advice_input_s_ = 0.0;  ///< the IMU sample time the last advice reflects
+  /// The target of the last advice, in the crane's own travel: where it must not run past.
+  std::optional<double> limit_m_;
+  bool supervised_stand_ = false;
+  int supervised_stands_ = 0;
   bool advice_late_ = false;
   int late_advice_episodes_ = 0;
   navigation::StopPhase last_phase_ = navigation::StopPhase::kIdle;
@@ -345,6 +408,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-advice-age", options.max_advice_age_s,
                  "advice from IMU samples older than this (s of the crane's clock) is none: stand")
       ->check(CLI::Range(0.01, 1e6));
+  app.add_option("--supervise-after", options.supervise_after_s,
+                 "advice older than this (s) keeps the crane short of its target; 0: never")
+      ->check(CLI::Range(0.0, 1e6));
   app.add_option("--wait-readers", options.wait_readers,
                  "readers of ImuBatch and RfidRead to wait for before starting (10 s at most)")
       ->check(CLI::Range(0, 100));

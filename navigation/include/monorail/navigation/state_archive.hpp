@@ -31,6 +31,10 @@
 
 namespace monorail::navigation {
 
+/// The latest sensor time (and the longest period) a state may hold, in ns: any two such times
+/// differ by a value that fits in 64 bits.
+inline constexpr std::int64_t kLatestStateTime_ns = std::int64_t{1} << 61;
+
 template <typename Archive>
 class StateArchive {
  public:
@@ -209,8 +213,7 @@ class StateReader : public StateArchive<StateReader> {
     offset_ += sizeof(T);
     value = static_cast<T>(bits);
     if constexpr (std::is_same_v<T, std::int64_t>) {
-      constexpr std::int64_t kLatest_ns = std::int64_t{1} << 61;
-      if (value < -kLatest_ns || value > kLatest_ns) {
+      if (value < -kLatestStateTime_ns || value > kLatestStateTime_ns) {
         offset_ -= sizeof(T);
         fail("a time of " + std::to_string(value) + " ns, beyond +-2^61 ns");
         value = 0;
