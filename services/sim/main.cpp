@@ -214,10 +214,18 @@ class Sim {
   /// advice releases it. Without it, advice lost just before the braking point ran the crane
   /// half a metre past its target.
   void superviseDistanceToGo(double t_s) {
-    if (!limit_m_ || options_.supervise_after_s <= 0.0 || advice_late_ || supervised_stand_) {
+    if (options_.supervise_after_s <= 0.0 || advice_late_) return;
+    const bool fresh = t_s - advice_input_s_ <= options_.supervise_after_s;
+    if (supervised_stand_) {
+      if (!fresh) return;
+      supervised_stand_ = false;
+      if (supervised_stands_ <= 10 || supervised_stands_ % 100 == 0) {
+        spdlog::info("advice fresh again at t {:.2f} s: following it", t_s);
+      }
+      crane_.command(t_s, last_speed_);
       return;
     }
-    if (t_s - advice_input_s_ <= options_.supervise_after_s) return;
+    if (fresh || !limit_m_) return;
     const navigation::Jet now = crane_.truth(t_s);
     const double to_limit_m = *limit_m_ - now.value;
     if (to_limit_m > stoppingDistance_m(now.first)) return;
