@@ -44,6 +44,24 @@ DriveState driveStep(const DriverModelConfig& config, const DriveState& state, d
   return next;
 }
 
+double stoppingDistance_m(const DriverModelConfig& config, double speed_mps) {
+  constexpr double kStep_s = 0.01;
+  constexpr double kHorizon_s = 120.0;  // from cruise speed the crane is at rest well within it
+  DriveState state{0.0, speed_mps, 0.0};
+  double t_s = 0.0;
+  while (t_s < config.reaction_delay_s - 1e-9) {
+    const double h = std::min(kStep_s, config.reaction_delay_s - t_s);
+    state = driveStep(config, state, speed_mps, h);
+    t_s += h;
+  }
+  while (state.v_mps > 0.0 && t_s < kHorizon_s - 1e-9) {
+    const double h = std::min(kStep_s, kHorizon_s - t_s);
+    state = driveStep(config, state, 0.0, h);
+    t_s += h;
+  }
+  return state.s_m;
+}
+
 DriverModel::DriverModel(const DriverModelConfig& config, double start_chainage_m)
     : config_(config), steps_{Step{start_chainage_m, 0.0, 0.0, 0.0}} {}
 

@@ -162,10 +162,7 @@ double StopAdvisor::predictedChainage_m(double speed_mps, Reached reached) const
 }
 
 double StopAdvisor::stoppingDistance_m(double speed_mps) const {
-  Drive steady{0.0, {0.0, speed_mps, 0.0}, speed_mps};
-  std::deque<PendingCommand> stop{{config_.crane.reaction_delay_s, 0.0}};
-  runDrive(config_.crane, steady, stop, kPredictionHorizon_s, kPredictionStep_s, atRest);
-  return steady.state.s_m;
+  return navigation::stoppingDistance_m(config_.crane, speed_mps);
 }
 
 bool StopAdvisor::nearTarget(double to_go_m, double speed_mps) const {

@@ -228,7 +228,7 @@ class Sim {
     if (fresh || !limit_m_) return;
     const navigation::Jet now = crane_.truth(t_s);
     const double to_limit_m = *limit_m_ - now.value;
-    if (to_limit_m > stoppingDistance_m(now.first)) return;
+    if (to_limit_m > navigation::stoppingDistance_m(driver_, now.first)) return;
     supervised_stand_ = true;
     ++supervised_stands_;
     if (supervised_stands_ <= 10 || supervised_stands_ % 100 == 0) {
@@ -253,18 +253,6 @@ class Sim {
     }
     const double pose_s = std::min(navigation::secondsFromNanoseconds(advisory.t_ns), t_s);
     limit_m_ = crane_.truth(pose_s).value + advisory.distance_to_go_m;
-  }
-
-  /// How far the crane, at `speed_mps` now, runs once told to stand: crane control's reaction,
-  /// then its braking within the drive's limits.
-  double stoppingDistance_m(double speed_mps) const {
-    constexpr double kStep_s = 0.01;
-    const navigation::DriverModelConfig& drive = driver_;
-    navigation::DriveState state{speed_mps * drive.reaction_delay_s, speed_mps, 0.0};
-    for (int k = 0; k < 60'000 && state.v_mps > 0.0; ++k) {
-      state = navigation::driveStep(drive, state, 0.0, kStep_s);
-    }
-    return state.s_m;
   }
 
   void takeInputs(double t_s) {

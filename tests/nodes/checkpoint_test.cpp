@@ -369,6 +369,30 @@ TEST(CheckpointTest, AStateImpossibleForItsNodeIsRefusedSayingWhat) {
       << refused.error().message;
 }
 
+// The SINS's run id is its first sample's time, held unsigned: one of 2^63 overflowed the
+// alignment's progress (found by fuzzing the checkpoint file).
+TEST(CheckpointTest, ASinsRunIdBeyondAnySensorTimeIsRefused) {
+  const CraneRun& run = simulatedRun();
+  Checkpoint checkpoint = uninterrupted().sins_checkpoints_[10];
+  // The state holds the run id and then the update's number, each a little-endian u64.
+  std::vector<std::uint8_t> pattern;
+  for (const std::uint64_t value : {checkpoint.run_id, checkpoint.sequence}) {
+    for (int i = 0; i < 8; ++i) pattern.push_back(static_cast<std::uint8_t>(value >> (8 * i)));
+  }
+  auto at = std::search(checkpoint.state.begin(), checkpoint.state.end(), pattern.begin(),
+                        pattern.end());
+  ASSERT_NE(at, checkpoint.state.end());
+  std::fill(at, at + 7, 0);
+  *(at + 7) = 0x80;  // 2^63
+  Report report;
+  SinsNode sins({kCrane, run.config, 20, kFingerprint}, run.map, report, {}, {});
+  auto refused = sins.restore(checkpoint);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("the SINS's run, an id beyond any sensor time"),
+            std::string::npos)
+      << refused.error().message;
+}
+
 TEST(StateArchiveTest, AContainerClaimingMoreElementsThanBytesLeftStopsTheReader) {
   std::vector<std::uint8_t> bytes;
   navigation::StateWriter writer(bytes);

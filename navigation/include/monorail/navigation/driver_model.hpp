@@ -38,6 +38,10 @@ struct DriveState {
 DriveState driveStep(const DriverModelConfig& config, const DriveState& state, double commanded_mps,
                      double h, double* jerk_mps3 = nullptr);
 
+/// The distance a crane moving steadily at `speed_mps` runs on once told to stop: crane
+/// control's reaction, then its braking, in steps of 10 ms (the stop advisor's prediction).
+double stoppingDistance_m(const DriverModelConfig& config, double speed_mps);
+
 class DriverModel final : public TrackMotion {
  public:
   static constexpr double kStep_s = 1e-3;  ///< the vibration's knots, so that jumps fall on them
