@@ -8,7 +8,7 @@ namespace monorail::navigation {
 
 namespace {
 
-constexpr int kNodes = 8;
+constexpr int kNodes = kCompensationNodes;
 /// Gauss-Legendre nodes and weights on [-1, 1].
 constexpr std::array<double, kNodes> kGaussNodes{
     -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
@@ -42,16 +42,14 @@ InterpolatingCompensator::InterpolatingCompensator(int lookahead) : lookahead_(l
   std::vector<double> knots;
   for (int k = 0; k <= samples; ++k) knots.push_back(k);
   for (int position = 0; position < samples; ++position) {
-    Eigen::MatrixXd value(kNodes, samples + 1);
-    Eigen::MatrixXd rate(kNodes, samples + 1);
+    KnotWeights weights = KnotWeights::Zero();
     for (int q = 0; q < kNodes; ++q) {
       const double x = position + 0.5 * (kGaussNodes[q] + 1.0);
       for (int i = 0; i <= samples; ++i) {
-        lagrangeBasis(knots, static_cast<std::size_t>(i), x, value(q, i), rate(q, i));
+        lagrangeBasis(knots, static_cast<std::size_t>(i), x, weights(i, q), weights(i, kNodes + q));
       }
     }
-    value_weights_.push_back(value);
-    rate_weights_.push_back(rate);
+    weights_.push_back(weights);
   }
 }
 
@@ -62,28 +60,27 @@ void InterpolatingCompensator::addHistory(const ImuSample& sample) {
 
 CompensatedIncrement<double> InterpolatingCompensator::compensateAt(int position) const {
   const int samples = 2 * lookahead_ + 1;
-  // Cumulative increments at the knots, from the start of the sample integrated.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> theta(3, samples + 1);
-  Eigen::Matrix<double, 3, Eigen::Dynamic> velocity(3, samples + 1);
-  theta.col(0).setZero();
-  velocity.col(0).setZero();
+  // Cumulative increments at the knots, angle over velocity, from the start of the sample
+  // integrated; zero past the last knot, where the weights are zero too: of the longest
+  // window's size, the product's sizes are fixed, which costs less than the exact ones.
+  Eigen::Matrix<double, 6, kMaxKnots> cumulative = Eigen::Matrix<double, 6, kMaxKnots>::Zero();
   for (int k = 0; k < samples; ++k) {
-    theta.col(k + 1) = theta.col(k) + window_[static_cast<std::size_t>(k)].sample.dtheta_b;
-    velocity.col(k + 1) = velocity.col(k) + window_[static_cast<std::size_t>(k)].sample.dv_b;
+    const ImuSample& sample = window_[static_cast<std::size_t>(k)].sample;
+    cumulative.col(k + 1).head<3>() = cumulative.col(k).head<3>() + sample.dtheta_b;
+    cumulative.col(k + 1).tail<3>() = cumulative.col(k).tail<3>() + sample.dv_b;
   }
-  const Eigen::Vector3d theta_start = theta.col(position);
-  const Eigen::Vector3d velocity_start = velocity.col(position);
-  theta.colwise() -= theta_start;
-  velocity.colwise() -= velocity_start;
-  const Eigen::MatrixXd& value = value_weights_[static_cast<std::size_t>(position)];
-  const Eigen::MatrixXd& rate = rate_weights_[static_cast<std::size_t>(position)];
-  const Eigen::Matrix<double, 3, kNodes> alpha = theta * value.transpose();
-  const Eigen::Matrix<double, 3, kNodes> omega = theta * rate.transpose();
-  const Eigen::Matrix<double, 3, kNodes> nu = velocity * value.transpose();
-  const Eigen::Matrix<double, 3, kNodes> force = velocity * rate.transpose();
+  const Eigen::Matrix<double, 6, 1> start = cumulative.col(position);
+  cumulative.leftCols(samples + 1).colwise() -= start;
+  // At the nodes: value and derivative of both polynomials, in one product.
+  const Eigen::Matrix<double, 6, 2 * kNodes> at_nodes =
+      cumulative.lazyProduct(weights_[static_cast<std::size_t>(position)]);
+  const auto alpha = at_nodes.topLeftCorner<3, kNodes>();
+  const auto omega = at_nodes.topRightCorner<3, kNodes>();
+  const auto nu = at_nodes.bottomLeftCorner<3, kNodes>();
+  const auto force = at_nodes.bottomRightCorner<3, kNodes>();
   CompensatedIncrement<double> out;
-  out.sum_dtheta_b = theta.col(position + 1);
-  out.sum_dv_b = velocity.col(position + 1);
+  out.sum_dtheta_b = cumulative.col(position + 1).head<3>();
+  out.sum_dv_b = cumulative.col(position + 1).tail<3>();
   for (int q = 0; q < kNodes; ++q) {
     // Half the Gauss weight maps [-1, 1] onto the one sample period.
     const double w = 0.5 * kGaussWeights[q];

@@ -57,4 +57,8 @@ EulerAngles eulerFromQuaternion(const Eigen::Quaterniond& q_nb) {
   return euler;
 }
 
+double remainderNearest(double x, double y) {
+  return std::fma(-std::nearbyint(x / y), y, x);
+}
+
 }  // namespace monorail::navigation

@@ -7,6 +7,7 @@
 #include <span>
 #include <utility>
 
+#include "monorail/navigation/rotation.hpp"
 #include "monorail/navigation/validation.hpp"
 
 namespace monorail::navigation {
@@ -113,7 +114,7 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
   filter_->addAccelBiasNoise(config_.vibration_bias_walk * travelled_m);
   filter_->addOdometerScaleNoise(config_.odometer.scale_variance_per_m * travelled_m);
 
-  const TrackProjection projection = map_.project(state.position);
+  const TrackProjection projection = map_.project(state.position, latest_.chainage_m);
   const double chainage = projection.chainage_m;
   addRailTurnNoise(chainage);
   const Eigen::Vector3d tangent = map_.tangent(chainage);
@@ -137,35 +138,36 @@ NavigationCorrection TrackFusion::update(const InertialUpdate& update) {
   passes_.advance(state.t_ns, chainage);
   for (const RfidFix& fix : passes_.takeFixes()) applyFix(fix, state);
 
-  const Eigen::Vector3d before = map_.railFrame(chainage).col(0);
-  const Geodetic position_before = state.position;
-  filter_->feedback(state, calibration_, odometer_errors_);
+  Eigen::Vector3d moved_m = filter_->feedback(state, calibration_, odometer_errors_);
   if (braked && still) {
-    holdWhereBraked(state);
+    moved_m += holdWhereBraked(state);
   } else {
     held_chainage_m_.reset();
   }
-  // Remember how far the feedback moved the solution along the rail, for fixes of the past.
-  const LocalFrame here(position_before);
-  along_track_correction_m_ += here.enu(state.position).dot(before);
+  // Remember how far the feedback moved the solution along the rail, for fixes of the past:
+  // centimetres, whose ENU metres match their geodetic change to the Earth's curvature over
+  // them, parts in 10^9.
+  along_track_correction_m_ += moved_m.dot(tangent);
   corrections_.push_back({state.t_ns, along_track_correction_m_});
   while (corrections_.front().t_ns < state.t_ns - kCorrectionMemory_ns) corrections_.pop_front();
   latest_ = fusedState(state, still);
   return {state, calibration_};
 }
 
-void TrackFusion::holdWhereBraked(EarthNavState& state) {
+Eigen::Vector3d TrackFusion::holdWhereBraked(EarthNavState& state) {
   // The brakes hold the drive unit: the rail point does not move, and neither does the
   // solution's chainage. The zero velocity alone let it creep 1.5 cm in 300 s on the default
   // scenario, the accelerometer's residual bias integrated twice. The covariance goes on as the
   // filter has it, so the hold claims nothing the filter does not.
-  const double chainage = map_.project(state.position).chainage_m;
+  const double chainage = map_.project(state.position, latest_.chainage_m).chainage_m;
   if (!held_chainage_m_) {
     held_chainage_m_ = chainage;
-    return;
+    return Eigen::Vector3d::Zero();
   }
   const LocalFrame here(state.position);
-  state.position = here.geodetic((*held_chainage_m_ - chainage) * map_.tangent(chainage));
+  const Eigen::Vector3d shift_m = (*held_chainage_m_ - chainage) * map_.tangent(chainage);
+  state.position = here.geodetic(shift_m);
+  return shift_m;
 }
 
 void TrackFusion::addRailTurnNoise(double chainage_m) {
@@ -181,8 +183,7 @@ void TrackFusion::addRailTurnNoise(double chainage_m) {
   const double accel_share = imu_.accel_scale_factor * imu_.accel_scale_factor +
                              2.0 * imu_.accel_misalignment_rad * imu_.accel_misalignment_rad;
   if (gyro_share == 0.0 && accel_share == 0.0) return;
-  const double yaw_change = std::remainder(
-      map_.yaw_rad(chainage_m) - map_.yaw_rad(last_chainage_m_), 2.0 * std::numbers::pi);
+  const double yaw_change = wrappedAngle(map_.yaw_rad(chainage_m) - map_.yaw_rad(last_chainage_m_));
   const double pitch_change =
       std::atan(map_.grade(chainage_m)) - std::atan(map_.grade(last_chainage_m_));
   last_chainage_m_ = chainage_m;
@@ -433,7 +434,7 @@ FusedState TrackFusion::fusedState(const EarthNavState& state, bool standing_sti
   FusedState fused;
   fused.t_ns = state.t_ns;
   fused.status = integrity_lost_ ? NavigationStatus::kIntegrityLost : NavigationStatus::kNavigating;
-  fused.chainage_m = map_.project(state.position).chainage_m;
+  fused.chainage_m = map_.project(state.position, latest_.chainage_m).chainage_m;
   const Eigen::Vector3d tangent = map_.tangent(fused.chainage_m);
   fused.speed_mps = state.v_n.dot(tangent);
   fused.sigma_chainage_m = alongTrackSigma(kPosition, tangent);

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
+
+#include "monorail/navigation/rotation.hpp"
 
 namespace monorail::navigation {
 
@@ -12,6 +13,11 @@ namespace {
 /// and the chord-to-arc difference on a 4 m curve over 1 m vertices stay well inside.
 constexpr double kChainageToleranceFraction = 0.01;
 constexpr double kChainageTolerance_m = 0.05;
+/// Segments per run, and runs per group, of project()'s coarse tests: on 1 m vertices 16 m
+/// runs in 256 m groups; a test for each group, for the runs of the few groups near the point,
+/// and for the segments of the few runs near it.
+constexpr std::size_t kRunSegments = 16;
+constexpr std::size_t kGroupRuns = 16;
 
 /// Columns along, left and up: left is horizontal (up x along), up is along x left.
 Eigen::Matrix3d railFrameOf(const Eigen::Vector3d& along) {
@@ -70,7 +76,28 @@ TrackMap::TrackMap(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> t
     segment_centres_enu_.push_back(0.5 * (points_enu_[k] + points_enu_[k + 1]));
     segment_radii_m_.push_back(0.5 * (points_enu_[k + 1] - points_enu_[k]).norm());
   }
+  // Per run and per group of runs, the ball about its vertices, which holds its segments.
+  const std::size_t segments = points_enu_.size() - 1;
+  for (std::size_t first = 0; first < segments; first += kRunSegments) {
+    addBall(first, std::min(first + kRunSegments, segments), run_centres_enu_, run_radii_m_);
+  }
+  const std::size_t group_segments = kGroupRuns * kRunSegments;
+  for (std::size_t first = 0; first < segments; first += group_segments) {
+    addBall(first, std::min(first + group_segments, segments), group_centres_enu_, group_radii_m_);
+  }
   for (std::size_t i = 0; i < tags_.size(); ++i) tag_index_.emplace(tags_[i].epc, i);
+}
+
+void TrackMap::addBall(std::size_t first_vertex, std::size_t last_vertex,
+                       std::vector<Eigen::Vector3d>& centres, std::vector<double>& radii) const {
+  // Every chord between two of the vertices lies in a ball that holds them.
+  const Eigen::Vector3d centre = 0.5 * (points_enu_[first_vertex] + points_enu_[last_vertex]);
+  double radius = 0.0;
+  for (std::size_t k = first_vertex; k <= last_vertex; ++k) {
+    radius = std::max(radius, (points_enu_[k] - centre).norm());
+  }
+  centres.push_back(centre);
+  radii.push_back(radius);
 }
 
 const SurveyedTag* TrackMap::findTag(const std::string& epc) const {
@@ -86,40 +113,86 @@ std::size_t TrackMap::segmentAt(double chainage_m) const {
   return std::clamp<std::size_t>(index, 1, vertices_.size() - 1) - 1;
 }
 
+bool TrackMap::beyond(const Eigen::Vector3d& p, const Eigen::Vector3d& centre, double radius_m,
+                      double distance_m) {
+  const double reach = distance_m + radius_m + 1e-9;
+  return (p - centre).squaredNorm() > reach * reach;
+}
+
+TrackMap::Nearest TrackMap::nearestOnSegment(std::size_t k, const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d a = points_enu_[k];
+  const Eigen::Vector3d chord = points_enu_[k + 1] - a;
+  Nearest nearest;
+  nearest.fraction = std::clamp((p - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
+  nearest.offset = p - (a + nearest.fraction * chord);
+  nearest.distance_m = nearest.offset.norm();
+  return nearest;
+}
+
+std::size_t TrackMap::nearestSegmentCentre(const Eigen::Vector3d& p) const {
+  std::size_t nearest_run = 0;
+  for (std::size_t r = 1; r < run_centres_enu_.size(); ++r) {
+    if ((p - run_centres_enu_[r]).squaredNorm() <
+        (p - run_centres_enu_[nearest_run]).squaredNorm()) {
+      nearest_run = r;
+    }
+  }
+  const std::size_t end = std::min((nearest_run + 1) * kRunSegments, points_enu_.size() - 1);
+  std::size_t nearest = nearest_run * kRunSegments;
+  for (std::size_t k = nearest + 1; k < end; ++k) {
+    if ((p - segment_centres_enu_[k]).squaredNorm() <
+        (p - segment_centres_enu_[nearest]).squaredNorm()) {
+      nearest = k;
+    }
+  }
+  return nearest;
+}
+
 TrackProjection TrackMap::project(const Geodetic& position) const {
   const Eigen::Vector3d p = frame_.enu(position);
-  // The nearest segment first; its rail frame once, after (the fusion projects twice an update).
+  return projectWithin(p, nearestOnSegment(nearestSegmentCentre(p), p).distance_m);
+}
+
+TrackProjection TrackMap::project(const Geodetic& position, double near_chainage_m) const {
+  const Eigen::Vector3d p = frame_.enu(position);
+  return projectWithin(p, nearestOnSegment(segmentAt(near_chainage_m), p).distance_m);
+}
+
+TrackProjection TrackMap::projectWithin(const Eigen::Vector3d& p, double bound_m) const {
+  // The runs and segments that cannot come within the bound are spared, the rest taken in
+  // order as a test of every segment would. Its rail frame once, after (the fusion projects
+  // twice an update).
   std::size_t best_k = 0;
-  double best_fraction = 0.0;
-  Eigen::Vector3d best_offset = Eigen::Vector3d::Zero();
-  double best_distance = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k + 1 < points_enu_.size(); ++k) {
-    // Every point of the segment is within its radius of its centre, so a segment whose
-    // centre is farther than the best distance plus the radius cannot be nearer. The 1 nm
-    // margin keeps rounding from ever skipping the segment the full test would take.
-    const double reach = best_distance + segment_radii_m_[k] + 1e-9;
-    if ((p - segment_centres_enu_[k]).squaredNorm() > reach * reach) continue;
-    const Eigen::Vector3d a = points_enu_[k];
-    const Eigen::Vector3d chord = points_enu_[k + 1] - a;
-    const double fraction = std::clamp((p - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
-    const Eigen::Vector3d offset = p - (a + fraction * chord);
-    const double distance = offset.norm();
-    if (distance < best_distance) {
-      best_distance = distance;
-      best_k = k;
-      best_fraction = fraction;
-      best_offset = offset;
+  Nearest best;
+  best.distance_m = std::numeric_limits<double>::infinity();
+  for (std::size_t g = 0; g < group_centres_enu_.size(); ++g) {
+    if (beyond(p, group_centres_enu_[g], group_radii_m_[g], bound_m)) continue;
+    const std::size_t runs_end = std::min((g + 1) * kGroupRuns, run_centres_enu_.size());
+    for (std::size_t r = g * kGroupRuns; r < runs_end; ++r) {
+      if (beyond(p, run_centres_enu_[r], run_radii_m_[r], bound_m)) continue;
+      const std::size_t end = std::min((r + 1) * kRunSegments, points_enu_.size() - 1);
+      for (std::size_t k = r * kRunSegments; k < end; ++k) {
+        if (beyond(p, segment_centres_enu_[k], segment_radii_m_[k],
+                   std::min(best.distance_m, bound_m))) {
+          continue;
+        }
+        const Nearest nearest = nearestOnSegment(k, p);
+        if (nearest.distance_m < best.distance_m) {
+          best = nearest;
+          best_k = k;
+        }
+      }
     }
   }
   const Eigen::Matrix3d rail =
       railFrameOf((points_enu_[best_k + 1] - points_enu_[best_k]).normalized());
-  TrackProjection best;
-  best.chainage_m =
+  TrackProjection projection;
+  projection.chainage_m =
       vertices_[best_k].chainage_m +
-      best_fraction * (vertices_[best_k + 1].chainage_m - vertices_[best_k].chainage_m);
-  best.cross_track_m = best_offset.dot(rail.col(1));
-  best.vertical_m = best_offset.dot(rail.col(2));
-  return best;
+      best.fraction * (vertices_[best_k + 1].chainage_m - vertices_[best_k].chainage_m);
+  projection.cross_track_m = best.offset.dot(rail.col(1));
+  projection.vertical_m = best.offset.dot(rail.col(2));
+  return projection;
 }
 
 Eigen::Vector3d TrackMap::tangent(double chainage_m) const {
@@ -148,8 +221,7 @@ double TrackMap::curvature_per_m(double chainage_m) const {
   const std::size_t before = k == 0 ? 0 : k - 1;
   const std::size_t after = std::min(k + 1, points_enu_.size() - 2);
   if (before == after) return 0.0;
-  const double turn =
-      std::remainder(segmentHeading(after) - segmentHeading(before), 2.0 * std::numbers::pi);
+  const double turn = wrappedAngle(segmentHeading(after) - segmentHeading(before));
   const double span = 0.5 * (vertices_[after + 1].chainage_m + vertices_[after].chainage_m) -
                       0.5 * (vertices_[before + 1].chainage_m + vertices_[before].chainage_m);
   return turn / span;

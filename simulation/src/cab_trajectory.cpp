@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "monorail/navigation/rotation.hpp"
 
@@ -13,11 +15,11 @@ namespace {
 
 using C = CraneState;
 
-// Three-point Gauss-Legendre, exact to degree 5: over a 1 ms piece the vibration is a cubic
-// Hermite, and the rotation it drives is smooth well beyond that.
-constexpr std::array<double, 3> kNodes{-0.7745966692414834, 0.0, 0.7745966692414834};
-constexpr std::array<double, 3> kWeights{0.5555555555555556, 0.8888888888888889,
-                                         0.5555555555555556};
+// Two-point Gauss-Legendre, exact to degree 3: over a 1 ms piece the vibration is a cubic
+// Hermite, its rates and accelerations of lower degree; what is left above degree 3 are products
+// of its milliradians with its accelerations (decision 0028).
+constexpr std::array<double, 2> kNodes{-0.5773502691896258, 0.5773502691896258};
+constexpr std::array<double, 2> kWeights{1.0, 1.0};
 
 navigation::JetMatrix3 eulerMatrix(const navigation::Jet& roll, const navigation::Jet& pitch,
                                    const navigation::Jet& yaw) {
@@ -93,26 +95,42 @@ CabVibration::CabVibration(const CraneParameters& parameters, const TrackIrregul
 
 TrackInput CabVibration::input(double t_s) const {
   const navigation::Jet s = motion_.chainage(t_s);
-  return trackInput(parameters_, vertical_, lateral_, s.value, s.first);
+  if (!last_input_ || last_input_->first.value != s.value || last_input_->first.first != s.first) {
+    last_input_.emplace(s, trackInput(parameters_, vertical_, lateral_, s.value, s.first));
+  }
+  return last_input_->second;
 }
 
 void CabVibration::extendTo(double t_s) {
-  while (static_cast<double>(knots_.size() - 1) * kStep_s < t_s) {
-    const double t = static_cast<double>(knots_.size() - 1) * kStep_s;
+  while (static_cast<double>(lastKnot()) * kStep_s < t_s) {
+    const double t = static_cast<double>(lastKnot()) * kStep_s;
     knots_.push_back(dynamics_.step(knots_.back(), input(t), input(t + 0.5 * kStep_s),
                                     input(t + kStep_s), kStep_s));
   }
 }
 
+void CabVibration::forgetBefore(double t_s) {
+  const double before = std::floor(t_s / kStep_s);
+  while (knots_.size() > 2 && static_cast<double>(first_knot_ + 1) <= before) {
+    knots_.pop_front();
+    ++first_knot_;
+  }
+}
+
 navigation::Jet CabVibration::coordinate(int index, double t_s) const {
-  const double position = std::clamp(t_s / kStep_s, 0.0, static_cast<double>(knots_.size() - 2));
-  const auto k = std::min(static_cast<std::size_t>(position), knots_.size() - 2);
+  const double last_piece = static_cast<double>(lastKnot() - 1);
+  const double position = std::clamp(t_s / kStep_s, 0.0, last_piece);
+  if (position < static_cast<double>(first_knot_)) {
+    throw std::logic_error("CabVibration: t = " + std::to_string(t_s) +
+                           " s lies before the knots kept");
+  }
+  const auto k = std::min(static_cast<std::size_t>(position), lastKnot() - 1);
   const double tau = position - static_cast<double>(k);
   const double h = kStep_s;
-  const double x0 = knots_[k].position(index);
-  const double v0 = knots_[k].rate(index) * h;
-  const double x1 = knots_[k + 1].position(index);
-  const double v1 = knots_[k + 1].rate(index) * h;
+  const double x0 = knot(k).position(index);
+  const double v0 = knot(k).rate(index) * h;
+  const double x1 = knot(k + 1).position(index);
+  const double v1 = knot(k + 1).rate(index) * h;
   // Cubic Hermite basis and its derivatives in tau.
   const double t2 = tau * tau;
   const double t3 = t2 * tau;
@@ -143,8 +161,16 @@ navigation::Jet CabTrajectory::swayAngle(double t_s) const {
   return sway_.amplitude_rad * navigation::Jet(s, w * std::cos(w * t_s), -w * w * s);
 }
 
+TrackPose CabTrajectory::poseAt(const navigation::Jet& s_m) const {
+  if (!last_pose_ || last_pose_->first.value != s_m.value || last_pose_->first.first != s_m.first ||
+      last_pose_->first.second != s_m.second) {
+    last_pose_.emplace(s_m, geometry_.pose(s_m, wheelbase_m_));
+  }
+  return last_pose_->second;
+}
+
 CabKinematics CabTrajectory::at(double t_s) const {
-  const TrackPose pose = geometry_.pose(motion_.chainage(t_s), wheelbase_m_);
+  const TrackPose pose = poseAt(motion_.chainage(t_s));
   const auto vibration = [&](int index) {
     return vibration_ != nullptr ? vibration_->coordinate(index, t_s) : navigation::Jet(0.0);
   };
@@ -155,10 +181,10 @@ CabKinematics CabTrajectory::at(double t_s) const {
   offset_t << navigation::Jet(0.0), vibration(C::kCabSway) + hang_m_ * sin(sway),
       vibration(C::kCabHeave) - hang_m_ * cos(sway);
   const navigation::JetVector3 p_a = pose.p_a + pose.c_at * offset_t;
-  const navigation::JetMatrix3 c_ab =
+  navigation::JetMatrix3 c_ab =
       pose.c_at *
-      eulerMatrix(vibration(C::kCabRoll) + sway, vibration(C::kCabPitch), vibration(C::kCabYaw)) *
-      coningMatrix(coning_, t_s);
+      eulerMatrix(vibration(C::kCabRoll) + sway, vibration(C::kCabPitch), vibration(C::kCabYaw));
+  if (coning_.half_angle_rad != 0.0) c_ab = c_ab * coningMatrix(coning_, t_s);
   CabKinematics out;
   out.c_ab = values(c_ab);
   // C' = C [omega x]: the body rate is the axial vector of C^T C'.

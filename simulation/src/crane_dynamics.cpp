@@ -69,14 +69,17 @@ TrackInput trackInput(const CraneParameters& p, const TrackIrregularity& vertica
   for (int wheel = 0; wheel < pairs; ++wheel) {
     const double offset =
         pairs == 1 ? 0.0 : p.wheelbase_m * (static_cast<double>(wheel) / (pairs - 1) - 0.5);
-    input.z3_m += vertical.height_m(s_m + offset) / pairs;
-    input.z3_rate_mps += vertical.slope(s_m + offset) * speed_mps / pairs;
+    const TrackIrregularity::Profile under = vertical.profile(s_m + offset);
+    input.z3_m += under.height_m / pairs;
+    input.z3_rate_mps += under.slope * speed_mps / pairs;
   }
   const double g = p.guide_half_base_m;
-  input.y3_front_m = lateral.height_m(s_m + g);
-  input.y3_front_rate_mps = lateral.slope(s_m + g) * speed_mps;
-  input.y3_rear_m = lateral.height_m(s_m - g);
-  input.y3_rear_rate_mps = lateral.slope(s_m - g) * speed_mps;
+  const TrackIrregularity::Profile front = lateral.profile(s_m + g);
+  const TrackIrregularity::Profile rear = lateral.profile(s_m - g);
+  input.y3_front_m = front.height_m;
+  input.y3_front_rate_mps = front.slope * speed_mps;
+  input.y3_rear_m = rear.height_m;
+  input.y3_rear_rate_mps = rear.slope * speed_mps;
   return input;
 }
 

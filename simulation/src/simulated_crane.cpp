@@ -83,6 +83,8 @@ SimulatedCrane::Step SimulatedCrane::step() {
   }
   const navigation::ImuSample exact = devices_->synthesizer.sample(t_ns - period_ns_, t_ns);
   step.imu = devices_->imu.apply(exact, navigation::secondsFromNanoseconds(period_ns_));
+  // The next sample starts where this one ended: nothing reads the cab before that.
+  devices_->vibration.forgetBefore(t_s);
   return step;
 }
 

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <string>
 
+#include "monorail/navigation/rotation.hpp"
 #include "monorail/navigation/validation.hpp"
 #include "monorail/simulation/imu_error_model.hpp"
 
@@ -89,42 +90,41 @@ double TrackIrregularity::randomHeight_m(double s_m) const {
   return profile_m_[k] + fraction * (profile_m_[k + 1] - profile_m_[k]);
 }
 
-double TrackIrregularity::structuralHeight_m(double s_m) const {
+TrackIrregularity::Profile TrackIrregularity::structural(double s_m) const {
   // Sag between chains: 0 at a chain, -sag mid-span.
   const double span_phase = kTwoPi * s_m / config_.suspension_spacing_m;
   const double sag = -0.5 * config_.suspension_sag_m * (1.0 - std::cos(span_phase));
-  // V-gap: a triangular dip centred on each joint.
-  const double from_joint = std::abs(std::remainder(s_m, config_.beam_length_m));
-  const double half_width = 0.5 * config_.joint_width_m;
-  const double joint =
-      from_joint < half_width ? -config_.joint_depth_m * (1.0 - from_joint / half_width) : 0.0;
-  return sag + joint;
-}
-
-double TrackIrregularity::structuralSlope(double s_m) const {
-  const double span_phase = kTwoPi * s_m / config_.suspension_spacing_m;
   const double sag_slope = -0.5 * config_.suspension_sag_m * std::sin(span_phase) * kTwoPi /
                            config_.suspension_spacing_m;
-  const double offset = std::remainder(s_m, config_.beam_length_m);
+  // V-gap: a triangular dip centred on each joint.
+  const double offset = navigation::remainderNearest(s_m, config_.beam_length_m);
+  const double from_joint = std::abs(offset);
   const double half_width = 0.5 * config_.joint_width_m;
-  const double joint_slope = std::abs(offset) < half_width
-                                 ? std::copysign(config_.joint_depth_m / half_width, offset)
-                                 : 0.0;
-  return sag_slope + joint_slope;
+  const bool in_gap = from_joint < half_width;
+  const double joint = in_gap ? -config_.joint_depth_m * (1.0 - from_joint / half_width) : 0.0;
+  const double joint_slope =
+      in_gap ? std::copysign(config_.joint_depth_m / half_width, offset) : 0.0;
+  return {sag + joint, sag_slope + joint_slope};
+}
+
+double TrackIrregularity::randomSlope(double s_m) const {
+  const double position = s_m / config_.grid_step_m;
+  if (!(position >= 0.0 && position < static_cast<double>(profile_m_.size() - 1))) return 0.0;
+  const auto k = static_cast<std::size_t>(position);
+  return (profile_m_[k + 1] - profile_m_[k]) / config_.grid_step_m;
+}
+
+TrackIrregularity::Profile TrackIrregularity::profile(double s_m) const {
+  const Profile structure = structural(s_m);
+  return {randomHeight_m(s_m) + structure.height_m, randomSlope(s_m) + structure.slope};
 }
 
 double TrackIrregularity::height_m(double s_m) const {
-  return randomHeight_m(s_m) + structuralHeight_m(s_m);
+  return profile(s_m).height_m;
 }
 
 double TrackIrregularity::slope(double s_m) const {
-  const double position = s_m / config_.grid_step_m;
-  double random_slope = 0.0;
-  if (position >= 0.0 && position < static_cast<double>(profile_m_.size() - 1)) {
-    const auto k = static_cast<std::size_t>(position);
-    random_slope = (profile_m_[k + 1] - profile_m_[k]) / config_.grid_step_m;
-  }
-  return random_slope + structuralSlope(s_m);
+  return profile(s_m).slope;
 }
 
 }  // namespace monorail::simulation

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace monorail::navigation {
@@ -65,6 +66,25 @@ TEST(Skew, IsTheCrossProductMatrix) {
   const Eigen::Vector3d a(1.0, -2.0, 3.0);
   const Eigen::Vector3d b(0.5, 4.0, -1.0);
   EXPECT_NEAR((skew(a) * b - a.cross(b)).norm(), 0.0, 1e-15);
+}
+
+TEST(Rotation, RemainderNearestIsStdRemainder) {
+  // GIVEN angles and chainages over ten thousand periods, and periods short and long
+  std::uint64_t state = 1;
+  const auto uniform = [&state] {  // a 64-bit LCG, enough to spread the arguments
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (const double y : {2.0 * std::numbers::pi, 6.0, 2.7, 0.001}) {
+    for (int i = 0; i < 10000; ++i) {
+      const double x = (uniform() - 0.5) * 2e4 * y;
+      // THEN each is std::remainder's, to the bit
+      EXPECT_EQ(remainderNearest(x, y), std::remainder(x, y)) << x << " " << y;
+    }
+  }
+  // AND a small angle comes back as it is
+  EXPECT_EQ(wrappedAngle(1e-9), 1e-9);
+  EXPECT_EQ(wrappedAngle(-3.0), -3.0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
@@ -129,6 +130,87 @@ TEST(TrackFilter, FeedbackReturnsTheStateTheErrorDescribes) {
   OdometerErrors odometer;
   filter.feedback(nav, calibration, odometer);
   EXPECT_LT(errorBetween(nav, truth.truth(0)).segment<3>(kPosition).norm(), 1e-5);
+}
+
+/// A filter whose covariance couples every state with every other, the odometer's too: the
+/// initial one and a wheel-speed-like update through all of them.
+TrackFilter coupledFilter(const TrackFilterNoise& noise) {
+  simulation::GaussianSource gaussian(11);
+  ErrorMatrix spread;
+  for (int i = 0; i < spread.size(); ++i) spread(i) = gaussian.next();
+  const ErrorVector scale = initialCovariance().diagonal().cwiseSqrt();
+  const ErrorMatrix p0 = scale.asDiagonal() *
+                         (spread * spread.transpose() / 15.0 + ErrorMatrix::Identity()) *
+                         scale.asDiagonal();
+  TrackFilter filter(p0, noise, Eigen::Vector2d(1e-6, 1e-5).asDiagonal().toDenseMatrix());
+  FilterJacobian<1> h;
+  for (int i = 0; i < h.size(); ++i) h(i) = gaussian.next();
+  filter.update<1>(Eigen::Matrix<double, 1, 1>(0.01), h, Eigen::Matrix<double, 1, 1>(1e-4), 1e9);
+  return filter;
+}
+
+EarthNavState movingState() {
+  const simulation::EastwardOnParallel truth{kSite, 2.0};
+  EarthNavState state = truth.truth(0);
+  state.q_nb =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, -0.4, 1.0).normalized()));
+  state.v_n = Eigen::Vector3d(1.5, -0.7, 0.05);
+  return state;
+}
+
+TEST(TrackFilter, PredictsAsTheDenseFirstOrderTransition) {
+  // GIVEN a covariance coupling all 17 states and a crane turned and moving under vibration
+  TrackFilterNoise noise;
+  TrackFilter filter = coupledFilter(noise);
+  const FilterMatrix before = filter.covariance();
+  const EarthNavState state = movingState();
+  const Eigen::Vector3d f_n(0.8, -1.1, 9.9);
+  constexpr double kDt_s = 0.01;
+  // WHEN it predicts over one update
+  filter.predict(state, f_n, kDt_s);
+  // THEN the covariance is Phi P Phi' + Q with Phi = I + F dt, the dense products of the error
+  // model, to rounding, and exactly symmetric
+  FilterMatrix phi = FilterMatrix::Identity();
+  phi.topLeftCorner<kSize, kSize>() += errorDynamics(state, f_n) * kDt_s;
+  FilterMatrix expected = phi * before * phi.transpose();
+  expected.diagonal().segment<3>(kAttitude).array() += noise.angle_random_walk * kDt_s;
+  expected.diagonal().segment<3>(kVelocity).array() += noise.velocity_random_walk * kDt_s;
+  expected.diagonal().segment<3>(kGyroBias).array() += noise.gyro_bias_walk * kDt_s;
+  expected.diagonal().segment<3>(kAccelBias).array() += noise.accel_bias_walk * kDt_s;
+  const FilterMatrix& p = filter.covariance();
+  for (int i = 0; i < p.rows(); ++i) {
+    for (int j = 0; j < p.cols(); ++j) {
+      const double scale = std::sqrt(expected(i, i) * expected(j, j));
+      EXPECT_NEAR(p(i, j), expected(i, j), 1e-12 * scale) << i << ", " << j;
+      EXPECT_EQ(p(i, j), p(j, i)) << i << ", " << j;
+    }
+  }
+}
+
+TEST(TrackFilter, UpdatesAsTheDenseJosephForm) {
+  // GIVEN the coupled covariance and a two-row measurement of every state
+  TrackFilter filter = coupledFilter(TrackFilterNoise{});
+  const FilterMatrix p = filter.covariance();
+  simulation::GaussianSource gaussian(12);
+  FilterJacobian<2> h;
+  for (int i = 0; i < h.size(); ++i) h(i) = gaussian.next();
+  const Eigen::Matrix2d r = Eigen::Vector2d(1e-4, 4e-4).asDiagonal();
+  // WHEN it takes it
+  ASSERT_TRUE(filter.update<2>(Eigen::Vector2d(0.01, -0.02), h, r, 1e9).accepted);
+  // THEN the covariance is (I - K H) P (I - K H)' + K R K' of dense products, to rounding, and
+  // exactly symmetric
+  const Eigen::Matrix<double, filter_state::kSize, 2> k =
+      p * h.transpose() * (h * p * h.transpose() + r).inverse();
+  const FilterMatrix i_kh = FilterMatrix::Identity() - k * h;
+  const FilterMatrix expected = i_kh * p * i_kh.transpose() + k * r * k.transpose();
+  const FilterMatrix& updated = filter.covariance();
+  for (int i = 0; i < updated.rows(); ++i) {
+    for (int j = 0; j < updated.cols(); ++j) {
+      const double scale = std::sqrt(p(i, i) * p(j, j));
+      EXPECT_NEAR(updated(i, j), expected(i, j), 1e-11 * scale) << i << ", " << j;
+      EXPECT_EQ(updated(i, j), updated(j, i)) << i << ", " << j;
+    }
+  }
 }
 
 }  // namespace

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "monorail/simulation/imu_error_model.hpp"
 #include "monorail/simulation/simulation.hpp"
 #include "monorail/simulation/track_geometry.hpp"
 
@@ -43,6 +46,69 @@ TEST(TrackMap, ProjectsAPointNearTheRailOntoItsChainageAndOffsets) {
     EXPECT_NEAR(projection.chainage_m, s, 0.012) << s;
     EXPECT_NEAR(projection.cross_track_m, 0.2, 2e-3) << s;
     EXPECT_NEAR(projection.vertical_m, 0.5, 2e-3) << s;
+  }
+}
+
+/// The nearest chord of every chord of the survey, the first of equals: what project() must
+/// find, by a test of every segment.
+TrackProjection projectOnEveryChord(const std::vector<TrackVertex>& vertices,
+                                    const Geodetic& position) {
+  const LocalFrame frame(vertices.front().position);
+  const Eigen::Vector3d p = frame.enu(position);
+  TrackProjection best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < vertices.size(); ++k) {
+    const Eigen::Vector3d a = frame.enu(vertices[k].position);
+    const Eigen::Vector3d chord = frame.enu(vertices[k + 1].position) - a;
+    const double fraction = std::clamp((p - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
+    const Eigen::Vector3d offset = p - (a + fraction * chord);
+    if (offset.norm() >= best_distance) continue;
+    best_distance = offset.norm();
+    const Eigen::Vector3d along = chord.normalized();
+    const Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(along).normalized();
+    best.chainage_m =
+        vertices[k].chainage_m + fraction * (vertices[k + 1].chainage_m - vertices[k].chainage_m);
+    best.cross_track_m = offset.dot(left);
+    best.vertical_m = offset.dot(along.cross(left));
+  }
+  return best;
+}
+
+TEST(TrackMap, ProjectsOntoTheNearestChordOfAllEvenWhereTheRailComesBackOnItself) {
+  // GIVEN a rail that climbs, turns back on a 12 m radius and runs back 24 m beside itself,
+  // long enough for several of the search's groups of segments
+  simulation::TrackGeometryConfig config;
+  config.segments = {
+      {300, 0, 0, 0, 0.05}, {37.7, 1.0 / 12.0, 1.0 / 12.0, 0.05, 0.05}, {320, 0, 0, 0.05, 0}};
+  const simulation::TrackGeometry geometry(config);
+  const std::vector<TrackVertex> vertices = simulation::surveyTrack(geometry);
+  const TrackMap map = surveyOf(geometry);
+  // WHEN points are taken near and far, between the legs, on the vertices and off both ends
+  simulation::GaussianSource gaussian(7);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 1000; ++i) {
+    const double s = 655.0 * (i + 0.5) / 1000.0;
+    const double spread = i % 4 == 0 ? 30.0 : 1.0;
+    points.push_back(geometry.position_a(s) +
+                     spread * Eigen::Vector3d(gaussian.next(), gaussian.next(), gaussian.next()));
+  }
+  for (const double s : {0.0, 17.0, 256.0, 301.0, 512.0}) {
+    points.push_back(geometry.position_a(s) + Eigen::Vector3d(0.0, 0.0, 0.5));
+  }
+  points.push_back(geometry.position_a(0.0) + Eigen::Vector3d(-300.0, 40.0, 2.0));
+  points.push_back(geometry.position_a(657.0) + Eigen::Vector3d(500.0, -20.0, -9.0));
+  // THEN each finds what a test of every chord finds, the same chord, so the same numbers,
+  // whether looked for near a chainage (here any, off the track too) or not
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Geodetic position = geometry.geodetic(points[i]);
+    const TrackProjection expected = projectOnEveryChord(vertices, position);
+    const double near_chainage_m = -20.0 + 35.0 * static_cast<double>(i % 21);
+    for (const TrackProjection& projection :
+         {map.project(position), map.project(position, near_chainage_m)}) {
+      EXPECT_DOUBLE_EQ(projection.chainage_m, expected.chainage_m) << points[i].transpose();
+      EXPECT_NEAR(projection.cross_track_m, expected.cross_track_m, 1e-12) << points[i].transpose();
+      EXPECT_NEAR(projection.vertical_m, expected.vertical_m, 1e-12) << points[i].transpose();
+    }
   }
 }
 

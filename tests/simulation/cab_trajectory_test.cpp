@@ -150,7 +150,7 @@ TEST(ImuSynthesizer, PerfectSensorsReproduceTheTruthOverTheWholeRun) {
 TEST(ImuSynthesizer, PerfectSensorsReproduceTheVibratingTruthAtHighRate) {
   // With the cab's vibration (5 m/s^2 RMS) the strapdown's own errors grow as rate^-2 (measured
   // 0.60 m at 100 Hz, 0.14 m at 200 Hz, 5.6 mm at 1 kHz); at 5 kHz they fall below the bound
-  // (0.22 mm, 1.6e-11 rad), which shows the increments themselves are exact.
+  // (0.23 mm, 1.7e-11 rad), which shows the increments themselves are exact.
   const ConsistencyResult result = navigatePerfectImu(true, 5000, 4);
   EXPECT_LT(result.max_position_error_m, 1e-3);
   EXPECT_LT(result.max_attitude_error_rad, 1e-6);

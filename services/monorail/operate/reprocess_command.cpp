@@ -20,6 +20,7 @@
 // advisor's wall clock, not from the inputs: they are left out of the comparison.
 #include <stdlib.h>  // mkdtemp
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -395,11 +396,20 @@ navigation::Result<navigation::Success> writeOutput(
     if (!written) return written.error();
     input_channels[id] = written.value();
   }
+  // Every message in log-time order, as a recorder writes them, so that a copy cut short holds
+  // the outputs of the inputs it holds; at one time an input before the outputs it caused.
+  struct Pending {
+    std::uint64_t log_time_ns;
+    std::uint64_t publish_time_ns;
+    std::uint16_t channel;
+    const std::vector<std::uint8_t>* data;
+  };
+  std::vector<Pending> pending;
   for (const mcap::Message& m : capture.messages) {
     const auto it = input_channels.find(m.channel_id);
-    if (it == input_channels.end()) continue;
-    if (auto w = writer.write(it->second, m.log_time_ns, m.publish_time_ns, m.data); !w)
-      return w.error();
+    if (it != input_channels.end()) {
+      pending.push_back({m.log_time_ns, m.publish_time_ns, it->second, &m.data});
+    }
   }
   for (const auto& [topic, messages] : outputs) {
     std::map<std::string, std::string> metadata;
@@ -418,9 +428,15 @@ navigation::Result<navigation::Success> writeOutput(
     auto channel = writer.addChannel(schema_id.value(), topic, "cdr", metadata);
     if (!channel) return channel.error();
     for (const Output& o : messages) {
-      if (auto w = writer.write(channel.value(), o.log_time_ns, o.log_time_ns, o.cdr); !w)
-        return w.error();
+      pending.push_back({o.log_time_ns, o.log_time_ns, channel.value(), &o.cdr});
     }
+  }
+  std::stable_sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
+    return a.log_time_ns < b.log_time_ns;
+  });
+  for (const Pending& p : pending) {
+    if (auto w = writer.write(p.channel, p.log_time_ns, p.publish_time_ns, *p.data); !w)
+      return w.error();
   }
   return writer.finish();
 }

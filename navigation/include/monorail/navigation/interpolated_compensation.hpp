@@ -21,6 +21,8 @@
 namespace monorail::navigation {
 
 inline constexpr int kMaxLookahead = 5;
+/// Nodes of the Gauss-Legendre quadrature of the coning and sculling integrals.
+inline constexpr int kCompensationNodes = 8;
 
 class InterpolatingCompensator {
  public:
@@ -65,10 +67,13 @@ class InterpolatingCompensator {
   int lookahead_;
   std::deque<Entry> window_;
   bool started_ = false;  ///< a full window has been seen
-  /// Per position: Lagrange weights of the boundary values for the 8 quadrature nodes, value
-  /// (alpha) and derivative (omega, per sample period) of the interpolating polynomial.
-  std::vector<Eigen::MatrixXd> value_weights_;
-  std::vector<Eigen::MatrixXd> rate_weights_;
+  static constexpr int kNodes = kCompensationNodes;
+  static constexpr int kMaxKnots = 2 * kMaxLookahead + 2;
+  /// Per position: Lagrange weights of the boundary values (rows, zero past the window's last
+  /// knot) for the quadrature nodes, value (alpha) in the first kNodes columns and derivative
+  /// (omega, per sample period) of the interpolating polynomial in the last.
+  using KnotWeights = Eigen::Matrix<double, kMaxKnots, 2 * kNodes>;
+  std::vector<KnotWeights> weights_;
 };
 
 }  // namespace monorail::navigation

@@ -31,6 +31,8 @@ void archive(Archive& a, OdometerErrors& e) {
 
 using FilterVector = Eigen::Matrix<double, filter_state::kSize, 1>;
 using FilterMatrix = Eigen::Matrix<double, filter_state::kSize, filter_state::kSize>;
+/// A column for each error the strapdown's dynamics drive (attitude, velocity, position).
+using FilterDrivenColumns = Eigen::Matrix<double, filter_state::kSize, error_state::kGyroBias>;
 template <int kRows>
 using FilterJacobian = Eigen::Matrix<double, kRows, filter_state::kSize>;
 
@@ -105,8 +107,9 @@ class TrackFilter {
   }
 
   /// Corrects the state, the calibration and the odometer's errors by the estimate and
-  /// restarts it from zero.
-  void feedback(EarthNavState& state, ImuCalibration& calibration, OdometerErrors& odometer);
+  /// restarts it from zero. Returns how far the position moved, ENU metres.
+  Eigen::Vector3d feedback(EarthNavState& state, ImuCalibration& calibration,
+                           OdometerErrors& odometer);
 
   /// Of the strapdown's 15 errors.
   ErrorMatrix navigationCovariance() const {

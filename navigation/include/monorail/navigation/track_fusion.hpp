@@ -152,8 +152,9 @@ class TrackFusion {
   /// One window's wheel speed against the IMU's speed along the rail then.
   void applyWheelSpeed(const WheelSpeed& wheel, const EarthNavState& state,
                        const TrackProjection& projection, const Eigen::Vector3d& tangent);
-  /// Keeps the chainage where the brakes first held the crane, while they hold it.
-  void holdWhereBraked(EarthNavState& state);
+  /// Keeps the chainage where the brakes first held the crane, while they hold it. Returns
+  /// how far the position moved, ENU metres.
+  Eigen::Vector3d holdWhereBraked(EarthNavState& state);
   /// The IMU's speed along the rail over the rail point's, where the IMU is off the centre line.
   double railSpeedShare(const TrackProjection& projection) const;
   /// The navigation's speed along the rail at t_ns; none before the velocity changes

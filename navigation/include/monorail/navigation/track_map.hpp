@@ -38,7 +38,12 @@ class TrackMap {
   /// ("vertex 12: ...", "tag 3: ...").
   static Result<TrackMap> build(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> tags);
 
+  /// The nearest point of the surveyed chords (the first of equals along the rail): chainage
+  /// and offsets from it.
   TrackProjection project(const Geodetic& position) const;
+  /// The same, looked for first near a chainage, such as the last one of a moving crane: the
+  /// result does not depend on it, only the cost does.
+  TrackProjection project(const Geodetic& position, double near_chainage_m) const;
   /// Unit tangent of the rail (direction of increasing chainage) in the local ENU frame of the
   /// first vertex; grade (rise over run); horizontal curvature (left positive), 1/m.
   Eigen::Vector3d tangent(double chainage_m) const;
@@ -64,6 +69,25 @@ class TrackMap {
   std::size_t segmentAt(double chainage_m) const;
   /// Heading of segment k in the horizontal plane, CCW from East.
   double segmentHeading(std::size_t k) const;
+  /// The nearest point of segment k to p: its fraction along the chord, and the offset to p.
+  struct Nearest {
+    double fraction = 0.0;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    double distance_m = 0.0;
+  };
+  Nearest nearestOnSegment(std::size_t k, const Eigen::Vector3d& p) const;
+  /// Whether no point of the ball (centre, radius) lies within `distance_m` of p, with a 1 nm
+  /// margin that keeps rounding from ever excluding what the full test would take.
+  static bool beyond(const Eigen::Vector3d& p, const Eigen::Vector3d& centre, double radius_m,
+                     double distance_m);
+  /// Adds the ball about the vertices first..last to centres and radii.
+  void addBall(std::size_t first_vertex, std::size_t last_vertex,
+               std::vector<Eigen::Vector3d>& centres, std::vector<double>& radii) const;
+  /// A segment near p, whose distance bounds the nearest's: the one with the nearest centre
+  /// in the run with the nearest centre.
+  std::size_t nearestSegmentCentre(const Eigen::Vector3d& p) const;
+  /// The nearest segment of all to p within `bound_m` of it.
+  TrackProjection projectWithin(const Eigen::Vector3d& p, double bound_m) const;
 
   std::vector<TrackVertex> vertices_;
   std::vector<SurveyedTag> tags_;
@@ -74,6 +98,12 @@ class TrackMap {
   /// segments that cannot be the nearest.
   std::vector<Eigen::Vector3d> segment_centres_enu_;
   std::vector<double> segment_radii_m_;
+  /// The same per run of segments and per group of runs, so that a long rail's far runs and
+  /// groups cost one test each.
+  std::vector<Eigen::Vector3d> run_centres_enu_;
+  std::vector<double> run_radii_m_;
+  std::vector<Eigen::Vector3d> group_centres_enu_;
+  std::vector<double> group_radii_m_;
 };
 
 }  // namespace monorail::navigation

@@ -3,6 +3,9 @@
 // how it is turned, and what a perfect IMU in it measures.
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "monorail/navigation/imu_sample.hpp"
@@ -30,17 +33,27 @@ class CabVibration {
 
   /// Integrates on to t_s (the motion must be known that far).
   void extendTo(double t_s);
-  /// One generalised coordinate (CraneState::k...) at t, with its derivatives.
+  /// Lets go of the knots before t_s, for a run read as it goes: a crane-hour's knots would
+  /// be 460 MB.
+  void forgetBefore(double t_s);
+  /// One generalised coordinate (CraneState::k...) at t, with its derivatives; t not before
+  /// what forgetBefore() let go of (std::logic_error).
   navigation::Jet coordinate(int index, double t_s) const;
 
  private:
   TrackInput input(double t_s) const;
+  /// The last input, by chainage and speed: a standing crane meets the same track.
+  mutable std::optional<std::pair<navigation::Jet, TrackInput>> last_input_;
+  /// The knot of time k kStep_s.
+  const CraneState& knot(std::size_t k) const { return knots_[k - first_knot_]; }
+  std::size_t lastKnot() const { return first_knot_ + knots_.size() - 1; }
   CraneParameters parameters_;
   CraneDynamics dynamics_;
   const TrackIrregularity& vertical_;
   const TrackIrregularity& lateral_;
   const navigation::TrackMotion& motion_;
-  std::vector<CraneState> knots_;
+  std::deque<CraneState> knots_;
+  std::size_t first_knot_ = 0;  ///< the time index of knots_.front()
 };
 
 /// The cab's kinematics in the anchor's ENU frame a (fixed to the Earth).
@@ -94,10 +107,14 @@ class CabTrajectory {
   navigation::Jet swayAngle(double t_s) const;
   ConingOverlay coning_;
   SwayOverlay sway_;
+  /// The rail's pose at the last chainage asked: a standing crane, half of most runs, asks the
+  /// same thirty times a sample.
+  TrackPose poseAt(const navigation::Jet& s_m) const;
+  mutable std::optional<std::pair<navigation::Jet, TrackPose>> last_pose_;
 };
 
 /// A perfect IMU at the cab's centre of mass: increments of body rate (Earth rate included)
-/// and specific force (gravity and Coriolis included), by three-point Gauss-Legendre
+/// and specific force (gravity and Coriolis included), by two-point Gauss-Legendre
 /// quadrature over each 1 ms piece between the vibration's knots. Gravity is taken once per
 /// sample, where the cab is at its middle: over the 2 cm a sample spans at 2 m/s, normal
 /// gravity changes by 6e-8 m/s^2, and taken at the middle even that cancels to first order.

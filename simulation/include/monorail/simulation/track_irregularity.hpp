@@ -62,12 +62,18 @@ class TrackIrregularity {
   /// along the chainage; piecewise linear between grid points, zero outside [0, length].
   double height_m(double s_m) const;
   double slope(double s_m) const;
+  /// Both at once, at the cost of one: the crane's dynamics take both at every wheel.
+  struct Profile {
+    double height_m;
+    double slope;
+  };
+  Profile profile(double s_m) const;
   /// Only the random part (Eq. 8), for spectrum checks.
   double randomHeight_m(double s_m) const;
 
  private:
-  double structuralHeight_m(double s_m) const;
-  double structuralSlope(double s_m) const;
+  double randomSlope(double s_m) const;
+  Profile structural(double s_m) const;
   TrackIrregularityConfig config_;
   std::vector<double> profile_m_;
 };
