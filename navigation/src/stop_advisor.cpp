@@ -206,10 +206,15 @@ StopAdvisory StopAdvisor::decide(const FusedState& state) {
   const bool protected_inside = std::abs(error) + state.protection_level_m <= target.tolerance_m;
 
   if (state.status != NavigationStatus::kNavigating) {
-    // Not to be trusted: creep on to the next tag, whose fix restores the solution.
+    // Not to be trusted: creep on to the next tag, whose fix restores the solution, but stop
+    // where the solution puts the target: a tag beyond the loading point took the crane past
+    // it by the way there, 64 m in the campaign (decision 0029). It stands claiming nothing.
     advisory.phase = StopPhase::kUncertain;
-    advisory.advised_speed_mps = config_.creep_speed_mps;
     advisory.next_tag_chainage_m = nextTag(state.chainage_m);
+    if (!stop_commanded_ && predictedChainage_m(0.0, atRest) >= target.chainage_m) {
+      stop_commanded_ = true;
+    }
+    advisory.advised_speed_mps = stop_commanded_ ? 0.0 : config_.creep_speed_mps;
     return advisory;
   }
   if (error > target.tolerance_m) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -153,6 +154,36 @@ TEST_F(StopAdvisorTest, WithIntegrityLostItCreepsToTheNextTag) {
   EXPECT_EQ(advisory.advised_speed_mps, config_.creep_speed_mps);
   ASSERT_TRUE(advisory.next_tag_chainage_m);
   EXPECT_EQ(*advisory.next_tag_chainage_m, 500.0);
+}
+
+TEST_F(StopAdvisorTest, WithIntegrityLostItCreepsNoFurtherThanTheTarget) {
+  // GIVEN the solution untrusted near the target, the next tag 200 m beyond it
+  FusedState lost = at(299.0, 0.1, 0.05);
+  lost.status = NavigationStatus::kIntegrityLost;
+  // WHEN the solution creeps on past the target (fed on whatever the advice says)
+  std::vector<StopAdvisory> advice;
+  for (int k = 0; k <= 1500; ++k) {  // 15 s at creep speed: 1.5 m, past the target
+    lost.t_ns = k * 10'000'000LL;
+    lost.chainage_m = 299.0 + 0.1 * 0.01 * k;
+    advice.push_back(advisor_.advise(lost));
+  }
+  // THEN it creeps while short of that, then stands, uncertain, claiming nothing
+  EXPECT_EQ(advice.front().advised_speed_mps, config_.creep_speed_mps);
+  const auto first_stand = std::find_if(advice.begin(), advice.end(), [](const StopAdvisory& a) {
+    return a.advised_speed_mps == 0.0;
+  });
+  ASSERT_NE(first_stand, advice.end());
+  EXPECT_LT(first_stand->distance_to_go_m, 0.2);
+  EXPECT_GT(first_stand->distance_to_go_m, 0.0);
+  for (auto it = first_stand; it != advice.end(); ++it) {
+    EXPECT_EQ(it->phase, StopPhase::kUncertain);
+    EXPECT_EQ(it->advised_speed_mps, 0.0);
+    EXPECT_FALSE(it->in_tolerance);
+  }
+  // AND standing it stays standing, however long integrity stays lost
+  lost.speed_mps = 0.0;
+  lost.t_ns = 60'000'000'000LL;
+  EXPECT_EQ(advisor_.advise(lost).advised_speed_mps, 0.0);
 }
 
 TEST_F(StopAdvisorTest, TooLooseNearTheTargetItGoesOnToATagBeforeIt) {
