@@ -20,7 +20,8 @@ namespace monorail::simulation {
 
 /// The crane's vibration along a run: the multi-body model integrated at fixed steps, read
 /// back between steps by cubic Hermite interpolation of each coordinate and its rate, so that
-/// positions, rates and accelerations are one consistent piecewise polynomial.
+/// positions, rates and accelerations are one consistent piecewise polynomial. One thread at a
+/// time: it remembers the last track input.
 class CabVibration {
  public:
   static constexpr double kStep_s = 1e-3;  ///< 1 kHz, the knots of the interpolation
@@ -82,6 +83,7 @@ struct SwayOverlay {
   double period_s = 3.0;
 };
 
+/// One thread at a time: at() remembers the last chainage's pose.
 class CabTrajectory {
  public:
   /// `vibration` may be null for a run on a perfect track; the cab's centre of mass hangs
