@@ -8,12 +8,11 @@ namespace monorail::navigation {
 
 namespace {
 
-constexpr int kNodes = kCompensationNodes;
 /// Gauss-Legendre nodes and weights on [-1, 1].
-constexpr std::array<double, kNodes> kGaussNodes{
+constexpr std::array<double, kCompensationNodes> kGaussNodes{
     -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
     0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
-constexpr std::array<double, kNodes> kGaussWeights{
+constexpr std::array<double, kCompensationNodes> kGaussWeights{
     0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
     0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
 

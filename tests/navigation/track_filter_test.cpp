@@ -149,6 +149,19 @@ TrackFilter coupledFilter(const TrackFilterNoise& noise) {
   return filter;
 }
 
+/// Each element within `fraction` of sqrt(v_i v_j) of the expected, v the variances of `scale`,
+/// and the covariance exactly symmetric.
+void expectCloseAndSymmetric(const FilterMatrix& p, const FilterMatrix& expected,
+                             const FilterMatrix& scale, double fraction) {
+  for (int i = 0; i < p.rows(); ++i) {
+    for (int j = 0; j < p.cols(); ++j) {
+      EXPECT_NEAR(p(i, j), expected(i, j), fraction * std::sqrt(scale(i, i) * scale(j, j)))
+          << i << ", " << j;
+      EXPECT_EQ(p(i, j), p(j, i)) << i << ", " << j;
+    }
+  }
+}
+
 EarthNavState movingState() {
   const simulation::EastwardOnParallel truth{kSite, 2.0};
   EarthNavState state = truth.truth(0);
@@ -177,14 +190,7 @@ TEST(TrackFilter, PredictsAsTheDenseFirstOrderTransition) {
   expected.diagonal().segment<3>(kVelocity).array() += noise.velocity_random_walk * kDt_s;
   expected.diagonal().segment<3>(kGyroBias).array() += noise.gyro_bias_walk * kDt_s;
   expected.diagonal().segment<3>(kAccelBias).array() += noise.accel_bias_walk * kDt_s;
-  const FilterMatrix& p = filter.covariance();
-  for (int i = 0; i < p.rows(); ++i) {
-    for (int j = 0; j < p.cols(); ++j) {
-      const double scale = std::sqrt(expected(i, i) * expected(j, j));
-      EXPECT_NEAR(p(i, j), expected(i, j), 1e-12 * scale) << i << ", " << j;
-      EXPECT_EQ(p(i, j), p(j, i)) << i << ", " << j;
-    }
-  }
+  expectCloseAndSymmetric(filter.covariance(), expected, expected, 1e-12);
 }
 
 TEST(TrackFilter, UpdatesAsTheDenseJosephForm) {
@@ -203,14 +209,7 @@ TEST(TrackFilter, UpdatesAsTheDenseJosephForm) {
       p * h.transpose() * (h * p * h.transpose() + r).inverse();
   const FilterMatrix i_kh = FilterMatrix::Identity() - k * h;
   const FilterMatrix expected = i_kh * p * i_kh.transpose() + k * r * k.transpose();
-  const FilterMatrix& updated = filter.covariance();
-  for (int i = 0; i < updated.rows(); ++i) {
-    for (int j = 0; j < updated.cols(); ++j) {
-      const double scale = std::sqrt(p(i, i) * p(j, j));
-      EXPECT_NEAR(updated(i, j), expected(i, j), 1e-11 * scale) << i << ", " << j;
-      EXPECT_EQ(updated(i, j), updated(j, i)) << i << ", " << j;
-    }
-  }
+  expectCloseAndSymmetric(filter.covariance(), expected, p, 1e-11);
 }
 
 }  // namespace

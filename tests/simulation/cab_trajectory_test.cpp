@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace monorail::simulation {
 namespace {
@@ -71,6 +73,26 @@ TrackGeometryConfig windingTrack() {
                      {60, 0.02, 0.02, 0.02, -0.03},
                      {120, 0.02, 0, -0.03, 0}};
   return config;
+}
+
+TEST(CabVibration, AskedBeforeTheKnotsItLetGoOfItSaysSo) {
+  // GIVEN a crane's vibration integrated 2 s on, then read on from 1 s only
+  SpeedProfileConfig profile_config;
+  const SpeedProfile profile(profile_config);
+  const CraneParameters crane;
+  const TrackIrregularity vertical(defaultVerticalTrack(), 400.0, 1);
+  const TrackIrregularity lateral(defaultLateralTrack(), 400.0, 2);
+  CabVibration vibration(crane, vertical, lateral, profile, 2.0);
+  const navigation::Jet kept = vibration.coordinate(CraneState::kCabHeave, 1.0);
+  vibration.forgetBefore(1.0);
+  // THEN from 1 s on it reads as before, and before it the error names the time
+  EXPECT_EQ(vibration.coordinate(CraneState::kCabHeave, 1.0).value, kept.value);
+  try {
+    vibration.coordinate(CraneState::kCabHeave, 0.5);
+    FAIL() << "read a knot it let go of";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("t = 0.5"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CabTrajectory, RatesAreTheDerivativesOfPositionAndAttitude) {
