@@ -1,5 +1,6 @@
 #include "monorail/navigation/alignment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,8 +14,16 @@ namespace {
 
 using namespace error_state;
 
-/// The specific force of a still IMU must be gravity to within this fraction.
+/// The specific force of a still IMU must be gravity to within this fraction, or within
+/// kStillnessBiasSigmas of the accelerometer's bias prior where that is wider: a tactical MEMS
+/// unit's turn-on bias of 2 mg, drawn at twice its datasheet, puts a still unit over 1 % off.
 constexpr double kStillnessTolerance = 0.01;
+constexpr double kStillnessBiasSigmas = 5.0;
+
+double stillnessTolerance_mps2(const AlignmentConfig& config, double gravity_mps2) {
+  return std::max(kStillnessTolerance * gravity_mps2,
+                  kStillnessBiasSigmas * config.accel_bias_sigma_mps2);
+}
 
 ErrorMatrix initialCovariance(const AlignmentConfig& config) {
   ErrorVector sigma;
@@ -146,10 +155,12 @@ Result<AlignmentResult> alignStationary(std::span<const ImuSample> window,
       secondsFromNanoseconds(window.back().t_ns - window.front().t_ns + period.value());
   const Eigen::Vector3d mean_f_b = sum_dv / duration_s;
   const double gravity = normalGravity_mps2(config.position.lat_rad, config.position.h_m);
-  if (std::abs(mean_f_b.norm() - gravity) > kStillnessTolerance * gravity) {
+  const double tolerance = stillnessTolerance_mps2(config, gravity);
+  if (std::abs(mean_f_b.norm() - gravity) > tolerance) {
     return Error{"mean specific force over the alignment window is " +
                  std::to_string(mean_f_b.norm()) + " m/s^2; expected gravity, " +
-                 std::to_string(gravity) + " m/s^2, within 1 %: the IMU was not still"};
+                 std::to_string(gravity) + " m/s^2, within " + std::to_string(tolerance) +
+                 " m/s^2: the IMU was not still"};
   }
   Eigen::Quaterniond coarse =
       coarseAlignment(mean_f_b, sum_dtheta / duration_s, config.position.lat_rad);

@@ -77,7 +77,10 @@ void RfidPassDetector::advance(std::int64_t t_ns, double navigation_chainage_m) 
         events_.push_back({RfidEvent::Kind::kMissedTag, tag.epc, t_ns, navigation_chainage_m});
       }
     }
-    if (ahead) {  // back before the tag: a new pass may come
+    // Back before a tag it had passed: a new pass may come. Before it passes, a read counts
+    // wherever the navigation puts the antenna: one lagging over half a zone behind reads the
+    // tag while still short of it.
+    if (ahead && passed_[i]) {
       passed_[i] = false;
       read_this_pass_[i] = false;
     }

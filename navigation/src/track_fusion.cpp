@@ -382,22 +382,25 @@ void TrackFusion::applyRailConstraints(const EarthNavState& state,
 }
 
 void TrackFusion::applyFix(const RfidFix& fix, const EarthNavState& state) {
-  // The fix is of the past: the navigation's chainage then, moved by the corrections fed back
-  // since, against the surveyed one. Its error then is the error now less the velocity error
-  // over the time between.
+  // The fix is of the past: the pass was found in its reads' frame, which no correction moves,
+  // so the solution now puts it the corrections fed back so far further on. Its error then is
+  // the error now less the velocity error over the time between.
+  const double innovation =
+      fix.navigation_chainage_m + along_track_correction_m_ - fix.imu_chainage_m;
+  // For the record, the navigation's chainage at the pass as it stood then.
+  RfidFix at_pass = fix;
   double correction_then = along_track_correction_m_;
   for (auto it = corrections_.rbegin(); it != corrections_.rend() && it->t_ns > fix.t_ns; ++it) {
     correction_then = it->along_track_m;
   }
-  const double innovation = fix.navigation_chainage_m +
-                            (along_track_correction_m_ - correction_then) - fix.imu_chainage_m;
+  at_pass.navigation_chainage_m += correction_then;
   const Eigen::Vector3d tangent = map_.tangent(fix.imu_chainage_m);
   const double age_s = secondsFromNanoseconds(state.t_ns - fix.t_ns);
   MeasurementJacobian<1> jacobian = alongTrackJacobian(tangent);
   jacobian.block<1, 3>(0, kVelocity) = -age_s * tangent.transpose();
   const Eigen::Matrix<double, 1, 1> noise = scalar(fix.sigma_m * fix.sigma_m);
 
-  FixRecord record{fix, state.t_ns,
+  FixRecord record{at_pass, state.t_ns,
                    filter_->update<1>(scalar(innovation), jacobian, noise, config_.fix_gate),
                    false};
   if (record.record.accepted) {
@@ -479,7 +482,7 @@ std::vector<std::string> TrackFusion::takeDriveErrors() {
 void TrackFusion::takeReadsUntil(std::int64_t t_ns) {
   auto end = pending_reads_.begin();
   for (; end != pending_reads_.end() && end->t_ns <= t_ns; ++end) {
-    passes_.addRead(*end, chainageAt(end->t_ns));
+    passes_.addRead(*end, chainageAt(end->t_ns) - along_track_correction_m_);
   }
   pending_reads_.erase(pending_reads_.begin(), end);
 }

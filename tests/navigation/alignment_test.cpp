@@ -144,6 +144,30 @@ TEST(Alignment, TakesTheRailsHeadingWhereEarthRateCannotGiveIt) {
   EXPECT_LT(std::abs(with.pitch_rad), tilt_limit_rad);
 }
 
+TEST(Alignment, AllowsTheGravityOffsetItsAccelerometerBiasPriorAllows) {
+  // GIVEN a still tactical MEMS unit whose vertical accelerometer is 15 mg off: 1.5 % of
+  // gravity, 3.8 sigma of a 2 mg datasheet bias drawn at twice its specification
+  const simulation::StationaryOnEarth stand{kPaperSite, {0.3 * kDeg, -0.4 * kDeg, 30.0 * kDeg}};
+  simulation::ImuErrorModel mems =
+      simulation::ImuErrorModel::statedOnEveryAxis(ImuSpecification::tacticalMems());
+  mems.deterministic.accel.bias = {0.0, 0.0, 0.147};
+  const auto window = stationaryWindow(stand, 60.0, mems, 5);
+  AlignmentConfig config;
+  config.position = kPaperSite;
+  config.rail_yaw_rad = 30.0 * kDeg;
+  config.gyro_noise_radps = mems.noise.gyroSampleSigma_radps(0.01);
+  config.accel_noise_mps2 = mems.noise.accelSampleSigma_mps2(0.01);
+  config.gyro_bias_sigma_radps = mems.deterministic.gyro.bias.norm();
+  // WHEN it aligns with the fibre-optic unit's bias prior, and with its own (2 mg twice over)
+  const auto as_fibre_optic = alignStationary(window, config);
+  config.accel_bias_sigma_mps2 = 2.0 * 2.0e-3 * 9.80665;
+  const auto as_mems = alignStationary(window, config);
+  // THEN the offset is too large for the first, and within the second's five sigma
+  ASSERT_FALSE(as_fibre_optic);
+  EXPECT_NE(as_fibre_optic.error().message.find("not still"), std::string::npos);
+  ASSERT_TRUE(as_mems) << as_mems.error().message;
+}
+
 TEST(CoarseAlignment, IsExactForPerfectSensors) {
   const simulation::StationaryOnEarth stand{kPaperSite, {3.0 * kDeg, 4.0 * kDeg, 100.0 * kDeg}};
   const ImuSample sample = stand.sample(0, kPeriod_ns);

@@ -162,5 +162,27 @@ TEST(RfidPassDetector, ABurstShortOfTheZoneHasTheSigmaOfTheRoundsItMissed) {
   EXPECT_LE(error, std::sqrt(3.0) * shortened.sigma_m);
 }
 
+TEST(RfidPassDetector, ATagReadWhileTheNavigationLagsIsNotReportedMissed) {
+  // GIVEN a tag at 100 m read over its zone while the navigation, 1.5 m behind, still puts the
+  // antenna more than half a zone short of it, every update after each read
+  constexpr char kEpc[] = "E2800000000000000000000B";
+  const TrackMap map = straightTrack(200.0, {{kEpc, 100.0, 1e-6}});
+  RfidPassDetector detector(map, RfidPassConfig{});
+  constexpr double kLag_m = 1.5;
+  constexpr std::int64_t kRound_ns = 25'000'000;  // 2 m/s, a read every 5 cm
+  std::int64_t t_ns = 0;
+  for (double truth = 99.45; truth <= 100.55; truth += 0.05, t_ns += kRound_ns) {
+    detector.addRead({t_ns, 1, kEpc, 1, -60.0}, truth - kLag_m);
+    detector.advance(t_ns, truth - kLag_m);
+  }
+  // WHEN the navigation goes on past the tag, its fix taken and not yet corrected
+  for (double nav = 99.1; nav <= 103.0; nav += 0.05, t_ns += kRound_ns) detector.advance(t_ns, nav);
+  // THEN the pass gave its fix, and no missed-tag event
+  EXPECT_EQ(detector.takeFixes().size(), 1u);
+  for (const RfidEvent& event : detector.takeEvents()) {
+    EXPECT_NE(event.kind, RfidEvent::Kind::kMissedTag) << event.epc;
+  }
+}
+
 }  // namespace
 }  // namespace monorail::navigation

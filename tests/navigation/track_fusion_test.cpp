@@ -1,6 +1,7 @@
-// The fusion's judgement of standing still, on exact strapdown updates: a quiet cab braking
+// The fusion on exact strapdown updates: its judgement of standing still (a quiet cab braking
 // steadily to a stand, a cab swinging below a standing crane, and a quiet cab setting off to
-// creep at the slowest speed that must never be taken for standing.
+// creep at the slowest speed that must never be taken for standing), and a tag's pass across
+// a correction.
 #include "monorail/navigation/track_fusion.hpp"
 
 #include <gtest/gtest.h>
@@ -196,6 +197,47 @@ TEST(TrackFusion, AQuietCabSettingOffToCreepAtTwoCentimetresPerSecondIsNeverTake
   // THEN it stands while it stands, and never once it has set off
   EXPECT_EQ(standing_before, 900);
   EXPECT_EQ(standing_after_set_off, 0);
+}
+
+TEST(TrackFusion, ACorrectionInTheMiddleOfATagsPassLeavesThePassWhereItWas) {
+  // GIVEN the fusion started 0.5 m ahead of the crane (sigma 0.75 m), which passes at 0.5 m/s
+  // two tags 1 m apart: the first one's fix, when its burst closes, corrects the solution in
+  // the middle of the second one's burst. A strapdown fed exact increments takes each
+  // correction, as the SINS does.
+  constexpr char kFirst[] = "E2800000000000000000000A";
+  constexpr char kSecond[] = "E2800000000000000000000B";
+  const TrackMap map = straightTrack(200.0, {{kFirst, 150.0, 0.01}, {kSecond, 151.0, 0.01}});
+  TrackNavigatorConfig config;
+  config.hang_m = kHang_m;
+  TrackFusion fusion(map, config);
+  constexpr double kStart_m = 140.0;
+  constexpr double kSpeed_mps = 0.5;
+  fusion.start(alignedAt(map, kStart_m + 0.5), kStart_m + 0.5, 0.75);
+  double offset_m = 0.5;  // the solution less the truth, along the rail
+  double speed_offset_mps = 0.0;
+  constexpr std::int64_t kRound_ns = 25'000'000;  // the reader's 40 Hz
+  // WHEN it drives from 140 m to 155 m
+  for (std::int64_t t_ns = kPeriod_ns; t_ns <= 30'000'000'000; t_ns += kPeriod_ns) {
+    const double truth_m = kStart_m + kSpeed_mps * secondsFromNanoseconds(t_ns);
+    if (t_ns % kRound_ns == 0) {
+      for (const auto& [epc, tag_m] : {std::pair{kFirst, 150.0}, std::pair{kSecond, 151.0}}) {
+        const double off_m = std::abs(truth_m - tag_m);
+        if (off_m < 0.6) fusion.addRead({t_ns, 1, epc, 1, -50.0 - 20.0 * off_m});
+      }
+    }
+    offset_m += speed_offset_mps * secondsFromNanoseconds(kPeriod_ns);
+    const Motion motion{truth_m + offset_m, kSpeed_mps + speed_offset_mps, 0.0};
+    const NavigationCorrection corrected = fusion.update(alongRailUpdate(map, motion, t_ns));
+    const double corrected_m = map.project(corrected.state.position, motion.chainage_m).chainage_m;
+    offset_m = corrected_m - truth_m;
+    speed_offset_mps = corrected.state.v_n.dot(map.tangent(corrected_m)) - kSpeed_mps;
+  }
+  // THEN both passes are taken, and the solution lies on the crane to within the fixes' noise
+  const std::vector<FixRecord> fixes = fusion.takeFixRecords();
+  ASSERT_EQ(fixes.size(), 2u);
+  EXPECT_TRUE(fixes[0].record.accepted);
+  EXPECT_TRUE(fixes[1].record.accepted) << "NIS " << fixes[1].record.normalised_innovation_squared;
+  EXPECT_LT(std::abs(offset_m), 0.03);
 }
 
 }  // namespace

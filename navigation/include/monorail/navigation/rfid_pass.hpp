@@ -34,7 +34,7 @@ struct RfidFix {
   std::string epc;
   std::int64_t t_ns = 0;               ///< when the antenna was abreast of the tag
   double imu_chainage_m = 0.0;         ///< surveyed tag chainage less the antenna offset: the truth
-  double navigation_chainage_m = 0.0;  ///< what the navigation said at t_ns
+  double navigation_chainage_m = 0.0;  ///< what the navigation said at t_ns, in its reads' frame
   double sigma_m = 0.0;                ///< 1 sigma of the pass timing in chainage and of the survey
   int reads = 0;
   bool from_rssi_peak = false;  ///< the RSSI peak was weighed in, besides the edges
@@ -62,7 +62,10 @@ class RfidPassDetector {
  public:
   RfidPassDetector(const TrackMap& map, const RfidPassConfig& config);
 
-  /// A read, with the navigation's chainage of the IMU at the read's time.
+  /// A read, with the navigation's chainage of the IMU at the read's time in a frame that its
+  /// corrections do not move: a burst's reads straddle corrections, and read in the frames of
+  /// their moments, a correction within the burst moves the pass (TrackFusion gives its
+  /// chainage less the along-track corrections fed back until then).
   void addRead(const RfidRead& read, double navigation_chainage_m);
   /// Starts afresh with the antenna at `navigation_chainage_m`: open bursts are dropped (their
   /// chainages belong to a solution that is gone) and tags behind it count as passed.
