@@ -160,7 +160,7 @@ TEST(Alignment, AllowsTheGravityOffsetItsAccelerometerBiasPriorAllows) {
   config.gyro_bias_sigma_radps = mems.deterministic.gyro.bias.norm();
   // WHEN it aligns with the fibre-optic unit's bias prior, and with its own (2 mg twice over)
   const auto as_fibre_optic = alignStationary(window, config);
-  config.accel_bias_sigma_mps2 = 2.0 * 2.0e-3 * 9.80665;
+  config.accel_bias_sigma_mps2 = 2.0 * mems.noise.accelBiasPrior_mps2();  // bias_margin 2
   const auto as_mems = alignStationary(window, config);
   // THEN the offset is too large for the first, and within the second's five sigma
   ASSERT_FALSE(as_fibre_optic);

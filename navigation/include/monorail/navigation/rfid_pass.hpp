@@ -120,7 +120,7 @@ class RfidPassDetector {
   /// Ordered, so that bursts closing together give their fixes in an order set by the inputs.
   std::map<std::string, Burst> open_;
   std::unordered_map<std::string, std::int64_t> unknown_reported_;
-  std::vector<bool> read_this_pass_;  ///< per surveyed tag, since the antenna reached it
+  std::vector<bool> read_this_pass_;  ///< per surveyed tag, since the antenna last passed it
   std::vector<bool> passed_;          ///< per surveyed tag, the antenna is beyond it
   std::vector<RfidFix> fixes_;
   std::vector<RfidEvent> events_;
