@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace monorail::tool {
 
@@ -93,6 +94,8 @@ struct StopTrialOptions {
   std::optional<std::string> compensation;  ///< interpolated or paper, instead of the file's
   bool without_drive = false;               ///< the IMU and the tags alone, whatever the file says
   int threads = 2;
+  /// Each target this far past a tag the crane passes, m: MIN MAX (default 10 150).
+  std::vector<double> past_tag_m;
   std::string summary_path;
 };
 int runStopTrial(const StopTrialOptions& options);

@@ -114,6 +114,11 @@ void addStopTrial(CLI::App& app, monorail::tool::StopTrialOptions& options) {
                    "after each stop, stand parked this long, s (default 0): the parked drift")
       ->check(CLI::Range(0.0, 3600.0));
   trial
+      ->add_option("--past-tag", options.past_tag_m,
+                   "each target MIN to MAX m past a tag the crane passes (default 10 150)")
+      ->expected(2)
+      ->check(CLI::Range(1.0, 10000.0));
+  trial
       ->add_option("--compensation", options.compensation,
                    "coning and sculling: interpolated (default) or paper")
       ->check(CLI::IsMember({"interpolated", "paper"}));

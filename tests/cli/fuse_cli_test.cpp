@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "../adapters/test_files.hpp"
 #include "tool_runner.hpp"
@@ -299,6 +300,40 @@ TEST(StopTrialCli, RunsEveryMemberOfTheCraneFamilyWithItsOwnConfiguration) {
   }
 }
 
+/// A list of numbers of the summary, by its key.
+std::vector<double> summaryList(const std::string& summary, const std::string& key) {
+  std::vector<double> values;
+  const auto at = summary.find("\"" + key + "\": [");
+  if (at == std::string::npos) return values;
+  const char* cursor = summary.c_str() + at + key.size() + 5;
+  while (*cursor != ']') {
+    char* end = nullptr;
+    values.push_back(std::strtod(cursor, &end));
+    cursor = end;
+    while (*cursor == ',' || *cursor == ' ') ++cursor;
+  }
+  return values;
+}
+
+TEST(StopTrialCli, PlacesEachTargetTheAskedDistancePastATag) {
+  // Tags every 100 m from 50 m, surveyed to 1 cm: each target 5 to 25 m past one.
+  testing::ScratchDirectory dir;
+  const auto scenario = dir.file("trial.toml", kTrialScenario);
+  const ToolRun run =
+      runTool("stop-trial --scenario " + scenario +
+              " --runs 4 --seed 4 --past-tag 5 25 --summary " + dir.path("summary.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string summary = readFile(dir.path("summary.json"));
+  EXPECT_EQ(summaryList(summary, "past_tag_m"), (std::vector<double>{5.0, 25.0})) << summary;
+  const std::vector<double> targets = summaryList(summary, "target_m");
+  ASSERT_EQ(targets.size(), 4U) << summary;
+  for (const double target : targets) {
+    const double past_tag = std::fmod(target - 50.0, 100.0);
+    EXPECT_GE(past_tag, 5.0 - 0.05) << target;
+    EXPECT_LE(past_tag, 25.0 + 0.05) << target;
+  }
+}
+
 TEST(StopTrialCli, BadInputExitsWithTwoAndSaysWhat) {
   testing::ScratchDirectory dir;
   // A track too short for a target 150 m past the first tag ahead.
@@ -315,6 +350,11 @@ TEST(StopTrialCli, BadInputExitsWithTwoAndSaysWhat) {
   run = runTool("stop-trial --scenario " + scenario + " --runs 0 --seed 1 --summary " +
                 dir.path("summary.json"));
   EXPECT_EQ(run.exit_code, 2);
+  run = runTool("stop-trial --scenario " + scenario + " --runs 1 --seed 1 --past-tag 30 20" +
+                " --summary " + dir.path("summary.json"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.output.find("--past-tag: its MAX lies below its MIN"), std::string::npos)
+      << run.output;
 }
 
 }  // namespace

@@ -20,6 +20,13 @@ std::string jsonNumber(double value) {
   return text;
 }
 
+/// Where the targets lie past a tag: --past-tag, or the trial's own range.
+std::vector<double> pastTagRange_m(const StopTrialOptions& options) {
+  if (options.past_tag_m.size() == 2) return options.past_tag_m;
+  const experiments::StopTrialConfig defaults;
+  return {defaults.min_past_tag_m, defaults.max_past_tag_m};
+}
+
 std::string jsonList(const std::vector<double>& values) {
   std::string text = "[";
   for (std::size_t i = 0; i < values.size(); ++i) {
@@ -46,6 +53,7 @@ std::string summaryJson(const StopTrialOptions& options, const experiments::Stop
   field("protection_misses", std::to_string(s.protection_misses));
   field("integrity_lost_share", jsonNumber(s.integrity_lost_share));
   field("parked_s", jsonNumber(options.parked_s));
+  field("past_tag_m", jsonList(pastTagRange_m(options)));
   field("parked_drift_max_m", jsonNumber(s.parked_drift_max_m));
   field("parked_sigma_growth_max_m", jsonNumber(s.parked_sigma_growth_max_m));
   field("parked_standing_runs", std::to_string(s.parked_standing_runs));
@@ -93,6 +101,12 @@ navigation::Result<experiments::StopTrialSummary> run(const StopTrialOptions& op
   config.scenario = scenario.value();
   config.tolerance_m = options.tolerance_m;
   config.parked_s = options.parked_s;
+  const std::vector<double> past_tag_m = pastTagRange_m(options);
+  if (past_tag_m[1] < past_tag_m[0]) {
+    return navigation::Error{"--past-tag: its MAX lies below its MIN"};
+  }
+  config.min_past_tag_m = past_tag_m[0];
+  config.max_past_tag_m = past_tag_m[1];
   if (auto taken = takeCommissioning(options, config); !taken) return taken.error();
   if (auto valid = experiments::validate(config); !valid) {
     return navigation::Error{options.scenario_path + ": " + valid.error().message};

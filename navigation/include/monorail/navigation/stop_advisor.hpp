@@ -38,7 +38,8 @@ struct StopAdvisorConfig {
   double max_creep_s = 60.0;
   /// How crane control answers a speed command, measured on the crane at commissioning. The
   /// stop's accuracy rests on it: a stop from creep speed moves a 0.1 s error in the reaction
-  /// delay into 1 cm at the target.
+  /// delay into 1 cm at the target. The reaction delay counts from the time of the pose the
+  /// advice answers: the navigation's latency to crane control is part of it.
   DriverModelConfig crane;
 };
 
