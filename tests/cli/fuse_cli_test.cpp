@@ -309,6 +309,7 @@ std::vector<double> summaryList(const std::string& summary, const std::string& k
   while (*cursor != ']') {
     char* end = nullptr;
     values.push_back(std::strtod(cursor, &end));
+    if (end == cursor) break;  // not a number: the list ends here
     cursor = end;
     while (*cursor == ',' || *cursor == ' ') ++cursor;
   }
