@@ -356,6 +356,13 @@ TEST(StopTrialCli, BadInputExitsWithTwoAndSaysWhat) {
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.output.find("--past-tag: its MAX lies below its MIN"), std::string::npos)
       << run.output;
+  // One number, a distance of nothing, and a word: each exits 2 naming the option.
+  for (const char* past_tag : {"5", "0 25", "5 x"}) {
+    run = runTool("stop-trial --scenario " + scenario + " --runs 1 --seed 1 --past-tag " +
+                  past_tag + " --summary " + dir.path("summary.json"));
+    EXPECT_EQ(run.exit_code, 2) << past_tag;
+    EXPECT_NE(run.output.find("--past-tag"), std::string::npos) << past_tag << ": " << run.output;
+  }
 }
 
 }  // namespace
