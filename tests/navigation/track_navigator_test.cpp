@@ -1,11 +1,13 @@
 // The track navigator on simulated runs of the crane: standing still it stays put; a tag
 // surveyed a metre wrong is rejected and leaves the solution alone; started a few metres wrong
-// with a confident sigma it loses integrity, then takes two agreeing fixes and recovers.
+// with a confident sigma it loses integrity, then takes two agreeing fixes and recovers; a cab
+// swinging as the alignment ends leaves the heading alone.
 #include "monorail/navigation/track_navigator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "monorail/simulation/simulation.hpp"
 
@@ -176,6 +178,37 @@ TEST(TrackNavigator, StartedWrongItLosesIntegrityThenRecoversOnTwoAgreeingFixes)
   const FusedState& last = run.states.back();
   EXPECT_EQ(last.status, NavigationStatus::kNavigating);
   EXPECT_LT(std::abs(last.chainage_m - truthAt(recording, last.t_ns).chainage_m), 0.1);
+}
+
+TEST(TrackNavigator, ACabSwingingAsTheAlignmentEndsLeavesTheHeadingAlone) {
+  // GIVEN the cab swinging 0.6 degrees in roll with a 3 s period, 1.5 m below the rail, the
+  // alignment ending as it passes through the middle: the IMU moves across at its fastest,
+  // 3.3 cm/s, where the alignment puts it standing
+  simulation::SimulationScenario scenario = drivingScenario();
+  scenario.sway = {0.6 * std::numbers::pi / 180.0, 3.0};
+  const Recording recording = record(scenario, 11);
+  TrackNavigatorConfig config;
+  config.init_chainage_m = scenario.motion.start_chainage_m;
+  config.align_s = kAlign_s;
+  const NavigationRun run = navigate(recording, mapOf(recording), config);
+  // THEN over the 250 m the heading moves less than 1 mrad from where the alignment left it
+  // (measured 0.27 mrad; with the swing's velocity taken for known to be zero, 6.3 mrad)
+  const auto heading_error_rad = [&](const FusedState& fused) {
+    EarthNavState navigation;
+    navigation.q_nb = fused.q_nb;
+    navigation.v_n = fused.v_n;
+    navigation.position = fused.position;
+    return errorBetween(navigation,
+                        truthAt(recording, fused.t_ns).state)(error_state::kAttitude + 2);
+  };
+  ASSERT_FALSE(run.states.empty());
+  const double aligned_rad = heading_error_rad(run.states.front());
+  double moved_rad = 0.0;
+  for (const FusedState& fused : run.states) {
+    moved_rad = std::max(moved_rad, std::abs(heading_error_rad(fused) - aligned_rad));
+  }
+  RecordProperty("heading_moved_rad", std::to_string(moved_rad));
+  EXPECT_LT(moved_rad, 1e-3);
 }
 
 }  // namespace
