@@ -190,7 +190,8 @@ TEST(TrackNavigator, ACabSwingingAsTheAlignmentEndsLeavesTheHeadingAlone) {
   TrackNavigatorConfig config;
   config.init_chainage_m = scenario.motion.start_chainage_m;
   config.align_s = kAlign_s;
-  const NavigationRun run = navigate(recording, mapOf(recording), config);
+  const TrackMap map = mapOf(recording);
+  const NavigationRun run = navigate(recording, map, config);
   // THEN over the 250 m the heading moves less than 1 mrad from where the alignment left it
   // (measured 0.27 mrad; with the swing's velocity taken for known to be zero, 6.3 mrad)
   const auto heading_error_rad = [&](const FusedState& fused) {
@@ -202,10 +203,17 @@ TEST(TrackNavigator, ACabSwingingAsTheAlignmentEndsLeavesTheHeadingAlone) {
                         truthAt(recording, fused.t_ns).state)(error_state::kAttitude + 2);
   };
   ASSERT_FALSE(run.states.empty());
-  const double aligned_rad = heading_error_rad(run.states.front());
+  // The case is the one meant: the IMU at the start moves across the rail at the swing's 3.3 cm/s.
+  const FusedState& first = run.states.front();
+  const Eigen::Vector3d left = map.railFrame(first.chainage_m).col(1);
+  EXPECT_GT(std::abs(truthAt(recording, first.t_ns).state.v_n.dot(left)), 0.03);
+  const double aligned_rad = heading_error_rad(first);
+  ASSERT_TRUE(std::isfinite(aligned_rad));
   double moved_rad = 0.0;
   for (const FusedState& fused : run.states) {
-    moved_rad = std::max(moved_rad, std::abs(heading_error_rad(fused) - aligned_rad));
+    const double error_rad = heading_error_rad(fused);
+    ASSERT_TRUE(std::isfinite(error_rad)) << fused.t_ns;
+    moved_rad = std::max(moved_rad, std::abs(error_rad - aligned_rad));
   }
   RecordProperty("heading_moved_rad", std::to_string(moved_rad));
   EXPECT_LT(moved_rad, 1e-3);
