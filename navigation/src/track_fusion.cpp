@@ -30,19 +30,19 @@ Eigen::Matrix<double, 1, 1> scalar(double value) {
   return Eigen::Matrix<double, 1, 1>(value);
 }
 
-/// The covariance with the velocity across and up the rail replaced by these sigmas, with
-/// nothing known of how it goes with the other errors; along the rail it stays as it is.
-ErrorMatrix withVelocityAcrossTheRail(const ErrorMatrix& covariance, const Eigen::Matrix3d& rail,
-                                      double across_sigma_mps, double vertical_sigma_mps) {
+/// The covariance with the errors of one block (position or velocity) along the rail frame's
+/// axes from `first_axis` on (along, left, up) replaced by `sigmas`, going with nothing else.
+template <int kAxes>
+ErrorMatrix withRailAxes(const ErrorMatrix& covariance, int block, const Eigen::Matrix3d& rail,
+                         int first_axis, const Eigen::Matrix<double, kAxes, 1>& sigmas) {
   ErrorMatrix to_rail = ErrorMatrix::Identity();
-  to_rail.block<3, 3>(kVelocity, kVelocity) = rail.transpose();
+  to_rail.block<3, 3>(block, block) = rail.transpose();
   ErrorMatrix in_rail = to_rail * covariance * to_rail.transpose();
-  const Eigen::Vector2d sigma(across_sigma_mps, vertical_sigma_mps);
-  for (int axis = 0; axis < 2; ++axis) {
-    const int row = kVelocity + 1 + axis;
+  for (int axis = 0; axis < kAxes; ++axis) {
+    const int row = block + first_axis + axis;
     in_rail.row(row).setZero();
     in_rail.col(row).setZero();
-    in_rail(row, row) = sigma(axis) * sigma(axis);
+    in_rail(row, row) = sigmas(axis) * sigmas(axis);
   }
   return to_rail.transpose() * in_rail * to_rail;
 }
@@ -94,21 +94,18 @@ NavigationCorrection TrackFusion::start(const AlignmentResult& alignment, double
   state.position = map_.position(chainage_m, 0.0, -config_.hang_m);
 
   // The stand's position is known only as well as the chainage along the rail and the rail's
-  // constraints across it; attitude, velocity and biases keep what the alignment found.
-  ErrorMatrix p0 = alignment.covariance;
-  p0.middleRows<3>(kPosition).setZero();
-  p0.middleCols<3>(kPosition).setZero();
-  const Eigen::Vector3d position_sigma(sigma_m, config_.cross_track_sigma_m,
-                                       config_.vertical_sigma_m);
-  p0.block<3, 3>(kPosition, kPosition) =
-      rail * position_sigma.array().square().matrix().asDiagonal() * rail.transpose();
-  // The alignment holds the IMU still, yet a swinging cab's IMU moves across and up while the
-  // crane stands (3.3 cm/s at the middle of a 0.6 deg, 3 s swing 1.5 m long): its velocity
-  // there is known only as well as the rail's constraints tell it. Taken as known to be zero,
-  // the next seconds' cross-track offsets turned the heading 6 mrad, which curves turned into
-  // centimetres along the rail (decision 0034).
-  p0 = withVelocityAcrossTheRail(p0, rail, config_.across_velocity_sigma_mps,
-                                 config_.vertical_velocity_sigma_mps);
+  // constraints across it. The alignment holds the IMU still, yet a swinging cab's IMU moves
+  // across and up while the crane stands (3.3 cm/s at the middle of a 0.6 deg, 3 s swing 1.5 m
+  // long): its velocity there is known only as well as the rail's constraints tell it. Taken as
+  // known to be zero, the next seconds' cross-track offsets turned the heading 6 mrad, which
+  // curves turned into centimetres along the rail (decision 0034). Attitude, biases and the
+  // speed along the rail keep what the alignment found.
+  ErrorMatrix p0 = withRailAxes<3>(
+      alignment.covariance, kPosition, rail, 0,
+      Eigen::Vector3d(sigma_m, config_.cross_track_sigma_m, config_.vertical_sigma_m));
+  p0 = withRailAxes<2>(
+      p0, kVelocity, rail, 1,
+      Eigen::Vector2d(config_.across_velocity_sigma_mps, config_.vertical_velocity_sigma_mps));
   emplaceFilter(p0);
   last_chainage_m_ = chainage_m;
   calibration_ = alignment.estimated_biases;
