@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "monorail/navigation/earth.hpp"
+#include "monorail/navigation/error_model.hpp"
 #include "monorail/navigation/rotation.hpp"
 #include "monorail/navigation/track_filter.hpp"
 
@@ -25,14 +27,28 @@ double stillnessTolerance_mps2(const AlignmentConfig& config, double gravity_mps
                   kStillnessBiasSigmas * config.accel_bias_sigma_mps2);
 }
 
-ErrorMatrix initialCovariance(const AlignmentConfig& config) {
+ErrorMatrix initialCovariance(const AlignmentConfig& config, const EarthNavState& start) {
   ErrorVector sigma;
   sigma << config.initial_tilt_sigma_rad, config.initial_tilt_sigma_rad,
       config.initial_heading_sigma_rad, Eigen::Vector3d::Constant(config.zero_velocity_sigma_mps),
       Eigen::Vector3d::Constant(config.stand_position_sigma_m),
       Eigen::Vector3d::Constant(config.gyro_bias_sigma_radps),
       Eigen::Vector3d::Constant(config.accel_bias_sigma_mps2);
-  return sigma.array().square().matrix().asDiagonal();
+  const ErrorMatrix independent = sigma.array().square().matrix().asDiagonal();
+  // The coarse solution levels the IMU on its own accelerometers: it is tilted by just what
+  // makes their horizontal bias vanish (the tilt's share of the velocity error's rate cancels
+  // the bias's), which no standing measurement can tell from a level unit without bias. So
+  // its tilt error is the bias's image besides its own. Taken as independent of the bias, the
+  // tilt of a tactical MEMS unit with 4 mg was 6 mrad off while said to be known to 1 mrad,
+  // and a curve turned it into an acceleration along the rail (decision 0035).
+  const Eigen::Vector3d f_n(0.0, 0.0,
+                            normalGravity_mps2(start.position.lat_rad, start.position.h_m));
+  const ErrorMatrix dynamics = errorDynamics(start, f_n);
+  const Eigen::Matrix2d tilt_to_level = dynamics.block<2, 2>(kVelocity, kAttitude);
+  ErrorMatrix levelled = ErrorMatrix::Identity();
+  levelled.block<2, 3>(kAttitude, kAccelBias) =
+      -tilt_to_level.inverse() * dynamics.block<2, 3>(kVelocity, kAccelBias);
+  return levelled * independent * levelled.transpose();
 }
 
 /// The standing measurements' noise in n: `along` on the rail's horizontal direction when the
@@ -96,7 +112,7 @@ Result<AlignmentResult> fineAlignment(std::span<const ImuSample> window,
   noise.velocity_random_walk = config.accel_noise_mps2 * config.accel_noise_mps2 * sample_period_s;
   noise.gyro_bias_walk = config.gyro_bias_walk;
   noise.accel_bias_walk = config.accel_bias_walk;
-  TrackFilter filter(initialCovariance(config), noise);
+  TrackFilter filter(initialCovariance(config, start), noise);
   const Eigen::Matrix3d zero_velocity_noise =
       standingNoise(config, config.along_rail_velocity_sigma_mps, config.zero_velocity_sigma_mps);
   MeasurementJacobian<3> known_position = MeasurementJacobian<3>::Zero();

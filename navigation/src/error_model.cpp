@@ -71,12 +71,22 @@ MeasurementJacobian<2> trackConstraintJacobian(const Eigen::Vector3d& left_n,
   return h;
 }
 
-MeasurementJacobian<2> railVelocityJacobian(const Eigen::Vector3d& left_n,
-                                            const Eigen::Vector3d& up_n) {
+MeasurementJacobian<2> railVelocityJacobian(const Eigen::Matrix3d& rail,
+                                            const Eigen::Matrix3d& rail_per_m,
+                                            const Eigen::Vector3d& v_n) {
+  // v' left(s), s the chainage of the position: d/ds left(s) = rail_per_m.col(1), and an error
+  // dp moves s by t' dp.
   MeasurementJacobian<2> h = MeasurementJacobian<2>::Zero();
-  h.block<1, 3>(0, kVelocity) = left_n.transpose();
-  h.block<1, 3>(1, kVelocity) = up_n.transpose();
+  for (int row = 0; row < 2; ++row) {
+    h.block<1, 3>(row, kVelocity) = rail.col(row + 1).transpose();
+    h.block<1, 3>(row, kPosition) = v_n.dot(rail_per_m.col(row + 1)) * rail.col(0).transpose();
+  }
   return h;
+}
+
+double curveOffsetMeanSquare_m2(double curvature_per_m, double along_variance_m2) {
+  // E[(k ds^2 / 2)^2] = k^2 E[ds^4] / 4 = 3 k^2 s^4 / 4 for a normal ds.
+  return 0.75 * curvature_per_m * curvature_per_m * along_variance_m2 * along_variance_m2;
 }
 
 MeasurementJacobian<3> zeroVelocityJacobian() {

@@ -384,22 +384,36 @@ bool TrackFusion::takeZeroVelocity(const EarthNavState& state, const Eigen::Vect
 void TrackFusion::applyRailConstraints(const EarthNavState& state,
                                        const TrackProjection& projection) {
   const Eigen::Matrix3d rail = map_.railFrame(projection.chainage_m);
+  const Eigen::Matrix3d rail_per_m = map_.railFramePerMetre(projection.chainage_m);
   const Eigen::Vector2d offsets(projection.cross_track_m, projection.vertical_m + config_.hang_m);
-  const Eigen::Matrix2d offset_noise =
-      Eigen::Vector2d(config_.cross_track_sigma_m * config_.cross_track_sigma_m,
-                      config_.vertical_sigma_m * config_.vertical_sigma_m)
-          .asDiagonal();
   // The constraints are the rail's geometry: they hold always, so they are not gated.
   const double kNoGate = std::numeric_limits<double>::infinity();
-  filter_->update<2>(offsets, trackConstraintJacobian(rail.col(1), rail.col(2)), offset_noise,
-                     kNoGate);
+  filter_->update<2>(offsets, trackConstraintJacobian(rail.col(1), rail.col(2)),
+                     offsetNoise(rail, rail_per_m), kNoGate);
   const Eigen::Vector2d across(state.v_n.dot(rail.col(1)), state.v_n.dot(rail.col(2)));
   const Eigen::Matrix2d velocity_noise =
       Eigen::Vector2d(config_.across_velocity_sigma_mps * config_.across_velocity_sigma_mps,
                       config_.vertical_velocity_sigma_mps * config_.vertical_velocity_sigma_mps)
           .asDiagonal();
-  filter_->update<2>(across, railVelocityJacobian(rail.col(1), rail.col(2)), velocity_noise,
+  filter_->update<2>(across, railVelocityJacobian(rail, rail_per_m, state.v_n), velocity_noise,
                      kNoGate);
+}
+
+Eigen::Matrix2d TrackFusion::offsetNoise(const Eigen::Matrix3d& rail,
+                                         const Eigen::Matrix3d& rail_per_m) const {
+  // The offsets are linear in an error along the rail only to first order. What they miss in
+  // a curve is nothing to a fibre-optic unit between tags (k s^2 of a millimetre); a tactical
+  // MEMS unit metres unsure along a 100 m curve read its offsets as chainage without it
+  // (decision 0035).
+  const Eigen::Vector3d tangent = rail.col(0);
+  const double along_variance =
+      tangent.dot(filter_->covariance().block<3, 3>(kPosition, kPosition) * tangent);
+  const double across =
+      config_.cross_track_sigma_m * config_.cross_track_sigma_m +
+      curveOffsetMeanSquare_m2(rail.col(1).dot(rail_per_m.col(0)), along_variance);
+  const double up = config_.vertical_sigma_m * config_.vertical_sigma_m +
+                    curveOffsetMeanSquare_m2(rail.col(2).dot(rail_per_m.col(0)), along_variance);
+  return Eigen::Vector2d(across, up).asDiagonal();
 }
 
 void TrackFusion::applyFix(const RfidFix& fix, const EarthNavState& state) {

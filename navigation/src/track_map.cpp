@@ -196,8 +196,24 @@ TrackProjection TrackMap::projectWithin(const Eigen::Vector3d& p, double bound_m
 }
 
 Eigen::Vector3d TrackMap::tangent(double chainage_m) const {
+  // A chord's direction is the rail's at its middle only: between middles the rail turns on,
+  // and a chord's direction would be off by half a chord's turn at its ends (5 mrad on 1 m
+  // chords of a 100 m curve, 1 cm/s across at 2 m/s, the same at every constraint when the
+  // crane covers whole chords between them). The tangent turns linearly between middles.
   const std::size_t k = segmentAt(chainage_m);
-  return (points_enu_[k + 1] - points_enu_[k]).normalized();
+  const auto chord = [&](std::size_t i) {
+    return (points_enu_[i + 1] - points_enu_[i]).normalized().eval();
+  };
+  const auto middle = [&](std::size_t i) {
+    return 0.5 * (vertices_[i].chainage_m + vertices_[i + 1].chainage_m);
+  };
+  const std::size_t last = points_enu_.size() - 2;
+  const std::size_t first = chainage_m < middle(k) ? (k == 0 ? 0 : k - 1) : k;
+  const std::size_t second = std::min(first + 1, last);
+  if (first == second) return chord(first);
+  const double weight =
+      std::clamp((chainage_m - middle(first)) / (middle(second) - middle(first)), 0.0, 1.0);
+  return ((1.0 - weight) * chord(first) + weight * chord(second)).normalized();
 }
 
 double TrackMap::yaw_rad(double chainage_m) const {
@@ -229,6 +245,12 @@ double TrackMap::curvature_per_m(double chainage_m) const {
 
 Eigen::Matrix3d TrackMap::railFrame(double chainage_m) const {
   return railFrameOf(tangent(chainage_m));
+}
+
+Eigen::Matrix3d TrackMap::railFramePerMetre(double chainage_m) const {
+  constexpr double kHalfSpan_m = 2.0;
+  return (railFrame(chainage_m + kHalfSpan_m) - railFrame(chainage_m - kHalfSpan_m)) /
+         (2.0 * kHalfSpan_m);
 }
 
 Geodetic TrackMap::position(double chainage_m, double left_m, double up_m) const {

@@ -144,20 +144,28 @@ TEST(Alignment, TakesTheRailsHeadingWhereEarthRateCannotGiveIt) {
   EXPECT_LT(std::abs(with.pitch_rad), tilt_limit_rad);
 }
 
-TEST(Alignment, AllowsTheGravityOffsetItsAccelerometerBiasPriorAllows) {
-  // GIVEN a still tactical MEMS unit whose vertical accelerometer is 15 mg off: 1.5 % of
-  // gravity, 3.8 sigma of a 2 mg datasheet bias drawn at twice its specification
-  const simulation::StationaryOnEarth stand{kPaperSite, {0.3 * kDeg, -0.4 * kDeg, 30.0 * kDeg}};
-  simulation::ImuErrorModel mems =
-      simulation::ImuErrorModel::statedOnEveryAxis(ImuSpecification::tacticalMems());
-  mems.deterministic.accel.bias = {0.0, 0.0, 0.147};
-  const auto window = stationaryWindow(stand, 60.0, mems, 5);
+/// A tactical MEMS unit standing on a rail whose yaw is known (30 degrees), and the alignment
+/// told its noise and gyro bias; its accelerometer bias prior is the test's to choose.
+const simulation::StationaryOnEarth kMemsStand{kPaperSite, {0.3 * kDeg, -0.4 * kDeg, 30.0 * kDeg}};
+
+AlignmentConfig railAlignmentOf(const simulation::ImuErrorModel& mems) {
   AlignmentConfig config;
   config.position = kPaperSite;
   config.rail_yaw_rad = 30.0 * kDeg;
   config.gyro_noise_radps = mems.noise.gyroSampleSigma_radps(0.01);
   config.accel_noise_mps2 = mems.noise.accelSampleSigma_mps2(0.01);
   config.gyro_bias_sigma_radps = mems.deterministic.gyro.bias.norm();
+  return config;
+}
+
+TEST(Alignment, AllowsTheGravityOffsetItsAccelerometerBiasPriorAllows) {
+  // GIVEN a still tactical MEMS unit whose vertical accelerometer is 15 mg off: 1.5 % of
+  // gravity, 3.8 sigma of a 2 mg datasheet bias drawn at twice its specification
+  simulation::ImuErrorModel mems =
+      simulation::ImuErrorModel::statedOnEveryAxis(ImuSpecification::tacticalMems());
+  mems.deterministic.accel.bias = {0.0, 0.0, 0.147};
+  const auto window = stationaryWindow(kMemsStand, 60.0, mems, 5);
+  AlignmentConfig config = railAlignmentOf(mems);
   // WHEN it aligns with the fibre-optic unit's bias prior, and with its own (2 mg twice over)
   const auto as_fibre_optic = alignStationary(window, config);
   config.accel_bias_sigma_mps2 = 2.0 * mems.noise.accelBiasPrior_mps2();  // bias_margin 2
@@ -166,6 +174,30 @@ TEST(Alignment, AllowsTheGravityOffsetItsAccelerometerBiasPriorAllows) {
   ASSERT_FALSE(as_fibre_optic);
   EXPECT_NE(as_fibre_optic.error().message.find("not still"), std::string::npos);
   ASSERT_TRUE(as_mems) << as_mems.error().message;
+}
+
+TEST(Alignment, KnowsItsTiltOnlyAsWellAsItsAccelerometersBias) {
+  // GIVEN a still tactical MEMS unit with 5 mg of bias on its horizontal accelerometers
+  // (1.3 sigma of a 2 mg datasheet bias allowed for twice over), whose levelling takes it up
+  // as a 5 mrad tilt no standing measurement can tell from a level unit without bias
+  simulation::ImuErrorModel mems =
+      simulation::ImuErrorModel::statedOnEveryAxis(ImuSpecification::tacticalMems());
+  mems.deterministic.accel.bias = {0.049, -0.049, 0.0};
+  const auto window = stationaryWindow(kMemsStand, 60.0, mems, 5);
+  AlignmentConfig config = railAlignmentOf(mems);
+  config.accel_bias_sigma_mps2 = 2.0 * mems.noise.accelBiasPrior_mps2();  // bias_margin 2
+  // WHEN it aligns
+  const auto aligned = alignStationary(window, config);
+  ASSERT_TRUE(aligned) << aligned.error().message;
+  // THEN its tilt is off by about the bias over gravity (7 mrad), and its covariance says as
+  // much about each level axis: the levelling's 1 mrad alone put one 7 sigma off
+  const Eigen::Vector3d error_n = rotationVectorFromQuaternion(
+      aligned.value().state.q_nb * kMemsStand.truth(0).q_nb.conjugate());
+  EXPECT_GT(error_n.head<2>().norm(), 6e-3);
+  const ErrorMatrix& covariance = aligned.value().covariance;
+  for (int axis = 0; axis < 2; ++axis) {
+    EXPECT_LT(std::abs(error_n(axis)), 2.0 * std::sqrt(covariance(axis, axis))) << "axis " << axis;
+  }
 }
 
 TEST(CoarseAlignment, IsExactForPerfectSensors) {

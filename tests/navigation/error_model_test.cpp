@@ -6,6 +6,7 @@
 
 #include <array>
 #include <numbers>
+#include <random>
 
 #include "monorail/navigation/rotation.hpp"
 #include "monorail/navigation/track_map.hpp"
@@ -40,15 +41,15 @@ TEST(ErrorModel, WithErrorAndErrorBetweenAreInverse) {
 
 /// The rail measurements as the navigator makes them, on a surveyed curving, climbing track:
 /// chainage, cross-track and vertical offsets of the position, and the velocity across and up
-/// the rail.
+/// the rail at the chainage of the position.
 struct RailMeasurements {
   Eigen::Vector3d offsets;   ///< chainage, cross-track, vertical
   Eigen::Vector2d velocity;  ///< across and up
 };
 
-RailMeasurements measureOnRail(const TrackMap& map, const EarthNavState& state,
-                               const Eigen::Matrix3d& rail) {
+RailMeasurements measureOnRail(const TrackMap& map, const EarthNavState& state) {
   const TrackProjection p = map.project(state.position);
+  const Eigen::Matrix3d rail = map.railFrame(p.chainage_m);
   return {{p.chainage_m, p.cross_track_m, p.vertical_m},
           {state.v_n.dot(rail.col(1)), state.v_n.dot(rail.col(2))}};
 }
@@ -68,22 +69,52 @@ TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements
   truth.v_n = 2.0 * rail.col(0) + 0.01 * rail.col(1);
   const MeasurementJacobian<1> along = alongTrackJacobian(rail.col(0));
   const MeasurementJacobian<2> offsets = trackConstraintJacobian(rail.col(1), rail.col(2));
-  const MeasurementJacobian<2> velocity = railVelocityJacobian(rail.col(1), rail.col(2));
+  const MeasurementJacobian<2> velocity =
+      railVelocityJacobian(rail, map.railFramePerMetre(chainage), truth.v_n);
   for (int i = 0; i < kSize; ++i) {
     // WHEN each error component is laid on the state by central differences
     const double eps = i < kVelocity ? 1e-6 : (i < kPosition ? 1e-3 : 1e-2);
     ErrorVector dx = ErrorVector::Zero();
     dx(i) = eps;
-    const RailMeasurements plus = measureOnRail(map, withError(truth, dx), rail);
-    const RailMeasurements minus = measureOnRail(map, withError(truth, -dx), rail);
+    const RailMeasurements plus = measureOnRail(map, withError(truth, dx));
+    const RailMeasurements minus = measureOnRail(map, withError(truth, -dx));
     const Eigen::Vector3d d_offsets = (plus.offsets - minus.offsets) / (2.0 * eps);
     const Eigen::Vector2d d_velocity = (plus.velocity - minus.velocity) / (2.0 * eps);
     // THEN the Jacobians' columns match: to 1e-4, the turn of the local level between the
-    // map's origin and the state, 100 m away (1.6e-5 rad), and rounding of the projection
+    // map's origin and the state, 100 m away (1.6e-5 rad), and rounding of the projection; the
+    // velocity's position columns, the rail frame's turn along the curve (2 m/s times
+    // 0.01 /m), to 1e-5
+    const bool position = i >= kPosition && i < kPosition + 3;
     EXPECT_NEAR(d_offsets(0), along(0, i), 1e-4) << "chainage, column " << i;
     EXPECT_NEAR((d_offsets.tail<2>() - offsets.col(i)).norm(), 0.0, 1e-4) << "offsets, " << i;
-    EXPECT_NEAR((d_velocity - velocity.col(i)).norm(), 0.0, 1e-9) << "velocity, " << i;
+    EXPECT_NEAR((d_velocity - velocity.col(i)).norm(), 0.0, position ? 1e-5 : 1e-9)
+        << "velocity, " << i;
   }
+}
+
+TEST(ErrorModel, TheOffsetsMissWhatACurveMakesOfAnErrorAlongIt) {
+  // GIVEN a surveyed 100 m radius curve and solutions on its rail off along it by ds, normal
+  // with a sigma of 2 m (a tactical MEMS unit between tags)
+  simulation::TrackGeometryConfig config;
+  config.segments = {{400, 0.01, 0.01, 0, 0}};
+  const TrackMap map =
+      TrackMap::build(simulation::surveyTrack(simulation::TrackGeometry(config)), {}).value();
+  constexpr double kSigma_m = 2.0;
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> along(0.0, kSigma_m);
+  // WHEN the linear model reads each one's error dp = r(s + ds) - r(s) across the rail there
+  double sum_of_squares = 0.0;
+  constexpr int kDraws = 20000;
+  const double s = 200.0;
+  const Eigen::Matrix3d rail = map.railFrame(s);
+  const LocalFrame here(map.position(s));
+  for (int i = 0; i < kDraws; ++i) {
+    const double across = rail.col(1).dot(here.enu(map.position(s + along(random))));
+    sum_of_squares += across * across;
+  }
+  // THEN its mean square is the allowance's, to the draws' spread (sqrt(96 / 9 / n), 2.3 %)
+  const double allowance = curveOffsetMeanSquare_m2(map.curvature_per_m(s), kSigma_m * kSigma_m);
+  EXPECT_NEAR(sum_of_squares / kDraws / allowance, 1.0, 0.07);
 }
 
 TEST(ErrorModel, TransitionMatchesTheStrapdownOnAVibratingCurvedRun) {

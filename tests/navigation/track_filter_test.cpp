@@ -78,7 +78,7 @@ double runOnce(std::uint64_t seed) {
         Eigen::Vector2d(error(kVelocity + 1), error(kVelocity + 2)) +
         Eigen::Vector2d(draw(kNonHolonomicSigma_mps), draw(kNonHolonomicSigma_mps));
     filter.update<2>(
-        across, railVelocityJacobian(Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()),
+        across, railVelocityJacobian(Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Zero(), nav.v_n),
         Eigen::Matrix2d::Identity() * kNonHolonomicSigma_mps * kNonHolonomicSigma_mps, 13.82);
     if (nav.t_ns % 5'000'000'000 == 0) {
       const Eigen::Matrix<double, 1, 1> fix(error(kPosition) + draw(kFixSigma_m));

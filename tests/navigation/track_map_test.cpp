@@ -122,6 +122,19 @@ TEST(TrackMap, KnowsTheRailsGradeAndCurvature) {
   EXPECT_NEAR(p.norm(), (geometry.position_a(120.0) - geometry.position_a(0.0)).norm(), 1e-3);
 }
 
+TEST(TrackMap, ItsTangentTurnsWithTheRailBetweenTheSurveyedPoints) {
+  // GIVEN the survey of a 100 m radius curve, a point every metre
+  const simulation::TrackGeometry geometry(curveAndClimb());
+  const TrackMap map = surveyOf(geometry);
+  // WHEN the tangent is taken at each quarter metre along it, vertices and chords' middles
+  // THEN it turns by the curvature times the distance, as the rail does: a chord's own
+  // direction stays put over the chord and jumps by 10 mrad at its end (2.5 mrad a quarter)
+  for (double s = 150.0; s < 160.0; s += 0.25) {
+    const double turned = std::acos(map.tangent(s).dot(map.tangent(s + 0.25)));
+    EXPECT_NEAR(turned, 0.01 * 0.25, 1e-5) << "at " << s << " m";
+  }
+}
+
 TEST(TrackMap, FindsTagsByEpcAndKnowsUnknownOnes) {
   const simulation::TrackGeometry geometry(curveAndClimb());
   const TrackMap map = surveyOf(geometry, {{"E28011606000000000000001", 50.0, 0.01}});

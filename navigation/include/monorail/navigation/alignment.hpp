@@ -39,7 +39,9 @@ struct AlignmentConfig {
   double stand_position_sigma_m = 1.0e-3;
   double along_rail_velocity_sigma_mps = 1.0e-3;
   double along_rail_position_sigma_m = 1.0e-3;
-  double initial_tilt_sigma_rad = 1.0e-3;     ///< of the coarse solution
+  /// Of the coarse solution, besides the tilt by which its levelling took up the horizontal
+  /// accelerometer bias (accel_bias_sigma_mps2 over gravity, correlated with that bias).
+  double initial_tilt_sigma_rad = 1.0e-3;
   double initial_heading_sigma_rad = 2.0e-2;  ///< of the coarse solution
   /// The yaw of the rail at the stand (ENU, counter-clockwise from East), taken as the coarse
   /// heading when given: the cab hangs from the rail and turns with it. Earth rate cannot give

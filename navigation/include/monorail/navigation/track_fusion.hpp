@@ -180,6 +180,8 @@ class TrackFusion {
   bool takeZeroVelocity(const EarthNavState& state, const Eigen::Vector3d& tangent);
   /// `projection` is of `state`: the map's search runs once per update before the feedback.
   void applyRailConstraints(const EarthNavState& state, const TrackProjection& projection);
+  /// The offsets' noise at a rail frame turning by `rail_per_m` along the rail.
+  Eigen::Matrix2d offsetNoise(const Eigen::Matrix3d& rail, const Eigen::Matrix3d& rail_per_m) const;
   void applyFix(const RfidFix& fix, const EarthNavState& state);
   FusedState fusedState(const EarthNavState& state, bool standing_still) const;
   double chainageAt(std::int64_t t_ns) const;

@@ -45,7 +45,8 @@ class TrackMap {
   /// result does not depend on it, only the cost does.
   TrackProjection project(const Geodetic& position, double near_chainage_m) const;
   /// Unit tangent of the rail (direction of increasing chainage) in the local ENU frame of the
-  /// first vertex; grade (rise over run); horizontal curvature (left positive), 1/m.
+  /// first vertex, turning linearly from one chord's middle to the next; grade (rise over
+  /// run); horizontal curvature (left positive), 1/m.
   Eigen::Vector3d tangent(double chainage_m) const;
   /// The tangent's yaw, counter-clockwise from East in the same frame.
   double yaw_rad(double chainage_m) const;
@@ -57,6 +58,9 @@ class TrackMap {
   /// The rail's frame at a chainage, columns along, left and up, in the local ENU frame of the
   /// first vertex; the offsets of `project` are taken along its left and up.
   Eigen::Matrix3d railFrame(double chainage_m) const;
+  /// How the rail frame turns along the rail: its derivative in chainage, 1/m, over the chords
+  /// 2 m either side (the map's curvature and change of grade).
+  Eigen::Matrix3d railFramePerMetre(double chainage_m) const;
 
   double startChainage_m() const { return vertices_.front().chainage_m; }
   double endChainage_m() const { return vertices_.back().chainage_m; }

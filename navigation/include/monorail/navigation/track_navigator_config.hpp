@@ -55,11 +55,14 @@ struct TrackNavigatorConfig {
 
   // The rail's constraints. The cab sways and heaves on its suspension and the rail lies off
   // its surveyed line by its irregularity, so these are the spread of both, as measured on the
-  // default scenario (level 6, 2 m/s): cross-track 2 cm, vertical 6.7 cm, velocity across
-  // 4.6 cm/s and vertical 17 cm/s; the offsets stay correlated over seconds, hence the interval.
+  // default scenario and the family's members at cruise (vertical roughness level 6, lateral
+  // 3, 2 m/s): cross-track 3.2 cm, vertical 6.9 cm, velocity across 7.7 to 8.2 cm/s and
+  // vertical 17 cm/s; the offsets stay correlated over seconds, hence the interval. Across,
+  // 5 cm/s left a tactical MEMS unit's filter sure of velocities its swaying cab did not have
+  // (decision 0035).
   double cross_track_sigma_m = 0.03;
   double vertical_sigma_m = 0.1;
-  double across_velocity_sigma_mps = 0.05;
+  double across_velocity_sigma_mps = 0.08;
   double vertical_velocity_sigma_mps = 0.2;
   double constraint_interval_s = 1.0;
 
