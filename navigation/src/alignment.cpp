@@ -39,15 +39,16 @@ ErrorMatrix initialCovariance(const AlignmentConfig& config, const EarthNavState
   // makes their horizontal bias vanish (the tilt's share of the velocity error's rate cancels
   // the bias's), which no standing measurement can tell from a level unit without bias. So
   // its tilt error is the bias's image besides its own. Taken as independent of the bias, the
-  // tilt of a tactical MEMS unit with 4 mg was 6 mrad off while said to be known to 1 mrad,
-  // and a curve turned it into an acceleration along the rail (decision 0035).
+  // tilt of a tactical MEMS unit allowed 4 mg of bias was 5.8 mrad off while said to be known
+  // to 1 mrad, and a curve turned it into an acceleration along the rail (decision 0035).
   const Eigen::Vector3d f_n(0.0, 0.0,
                             normalGravity_mps2(start.position.lat_rad, start.position.h_m));
   const ErrorMatrix dynamics = errorDynamics(start, f_n);
-  const Eigen::Matrix2d tilt_to_level = dynamics.block<2, 2>(kVelocity, kAttitude);
+  const Eigen::Matrix2d tilt_to_horizontal_acceleration =
+      dynamics.block<2, 2>(kVelocity, kAttitude);
   ErrorMatrix levelled = ErrorMatrix::Identity();
   levelled.block<2, 3>(kAttitude, kAccelBias) =
-      -tilt_to_level.inverse() * dynamics.block<2, 3>(kVelocity, kAccelBias);
+      -tilt_to_horizontal_acceleration.inverse() * dynamics.block<2, 3>(kVelocity, kAccelBias);
   return levelled * independent * levelled.transpose();
 }
 

@@ -73,20 +73,22 @@ MeasurementJacobian<2> trackConstraintJacobian(const Eigen::Vector3d& left_n,
 
 MeasurementJacobian<2> railVelocityJacobian(const Eigen::Matrix3d& rail,
                                             const Eigen::Matrix3d& rail_per_m,
+                                            const Eigen::Vector3d& chord_n,
                                             const Eigen::Vector3d& v_n) {
-  // v' left(s), s the chainage of the position: d/ds left(s) = rail_per_m.col(1), and an error
-  // dp moves s by t' dp.
+  // v' left(s), s the chainage of the position: d/ds left(s) = rail_per_m.col(1).
   MeasurementJacobian<2> h = MeasurementJacobian<2>::Zero();
   for (int row = 0; row < 2; ++row) {
     h.block<1, 3>(row, kVelocity) = rail.col(row + 1).transpose();
-    h.block<1, 3>(row, kPosition) = v_n.dot(rail_per_m.col(row + 1)) * rail.col(0).transpose();
+    h.block<1, 3>(row, kPosition) = v_n.dot(rail_per_m.col(row + 1)) * chord_n.transpose();
   }
   return h;
 }
 
-double curveOffsetMeanSquare_m2(double curvature_per_m, double along_variance_m2) {
-  // E[(k ds^2 / 2)^2] = k^2 E[ds^4] / 4 = 3 k^2 s^4 / 4 for a normal ds.
-  return 0.75 * curvature_per_m * curvature_per_m * along_variance_m2 * along_variance_m2;
+Eigen::Matrix2d curveOffsetsMeanSquare_m2(const Eigen::Vector2d& curvature_per_m,
+                                          double along_variance_m2) {
+  // E[(k ds^2 / 2)(k ds^2 / 2)'] = k k' E[ds^4] / 4 = 3 s^4 k k' / 4 for a normal ds.
+  return 0.75 * along_variance_m2 * along_variance_m2 * curvature_per_m *
+         curvature_per_m.transpose();
 }
 
 MeasurementJacobian<3> zeroVelocityJacobian() {

@@ -385,35 +385,35 @@ void TrackFusion::applyRailConstraints(const EarthNavState& state,
                                        const TrackProjection& projection) {
   const Eigen::Matrix3d rail = map_.railFrame(projection.chainage_m);
   const Eigen::Matrix3d rail_per_m = map_.railFramePerMetre(projection.chainage_m);
+  const Eigen::Matrix3d chord = map_.chordFrame(projection.chainage_m);
   const Eigen::Vector2d offsets(projection.cross_track_m, projection.vertical_m + config_.hang_m);
   // The constraints are the rail's geometry: they hold always, so they are not gated.
   const double kNoGate = std::numeric_limits<double>::infinity();
-  filter_->update<2>(offsets, trackConstraintJacobian(rail.col(1), rail.col(2)),
+  filter_->update<2>(offsets, trackConstraintJacobian(chord.col(1), chord.col(2)),
                      offsetNoise(rail, rail_per_m), kNoGate);
   const Eigen::Vector2d across(state.v_n.dot(rail.col(1)), state.v_n.dot(rail.col(2)));
   const Eigen::Matrix2d velocity_noise =
       Eigen::Vector2d(config_.across_velocity_sigma_mps * config_.across_velocity_sigma_mps,
                       config_.vertical_velocity_sigma_mps * config_.vertical_velocity_sigma_mps)
           .asDiagonal();
-  filter_->update<2>(across, railVelocityJacobian(rail, rail_per_m, state.v_n), velocity_noise,
-                     kNoGate);
+  filter_->update<2>(across, railVelocityJacobian(rail, rail_per_m, chord.col(0), state.v_n),
+                     velocity_noise, kNoGate);
 }
 
 Eigen::Matrix2d TrackFusion::offsetNoise(const Eigen::Matrix3d& rail,
                                          const Eigen::Matrix3d& rail_per_m) const {
   // The offsets are linear in an error along the rail only to first order. What they miss in
-  // a curve is nothing to a fibre-optic unit between tags (k s^2 of a millimetre); a tactical
-  // MEMS unit metres unsure along a 100 m curve read its offsets as chainage without it
+  // a curve (k s^2 / 2, well under a millimetre for a fibre-optic unit between tags) made a
+  // tactical MEMS unit metres unsure along a 100 m curve read its offsets as chainage
   // (decision 0035).
   const Eigen::Vector3d tangent = rail.col(0);
   const double along_variance =
       tangent.dot(filter_->covariance().block<3, 3>(kPosition, kPosition) * tangent);
-  const double across =
-      config_.cross_track_sigma_m * config_.cross_track_sigma_m +
-      curveOffsetMeanSquare_m2(rail.col(1).dot(rail_per_m.col(0)), along_variance);
-  const double up = config_.vertical_sigma_m * config_.vertical_sigma_m +
-                    curveOffsetMeanSquare_m2(rail.col(2).dot(rail_per_m.col(0)), along_variance);
-  return Eigen::Vector2d(across, up).asDiagonal();
+  const Eigen::Vector2d curvature(rail.col(1).dot(rail_per_m.col(0)),
+                                  rail.col(2).dot(rail_per_m.col(0)));
+  const Eigen::Vector2d sigmas(config_.cross_track_sigma_m, config_.vertical_sigma_m);
+  return Eigen::Matrix2d(sigmas.array().square().matrix().asDiagonal()) +
+         curveOffsetsMeanSquare_m2(curvature, along_variance);
 }
 
 void TrackFusion::applyFix(const RfidFix& fix, const EarthNavState& state) {

@@ -247,6 +247,11 @@ Eigen::Matrix3d TrackMap::railFrame(double chainage_m) const {
   return railFrameOf(tangent(chainage_m));
 }
 
+Eigen::Matrix3d TrackMap::chordFrame(double chainage_m) const {
+  const std::size_t k = segmentAt(chainage_m);
+  return railFrameOf((points_enu_[k + 1] - points_enu_[k]).normalized());
+}
+
 Eigen::Matrix3d TrackMap::railFramePerMetre(double chainage_m) const {
   constexpr double kHalfSpan_m = 2.0;
   return (railFrame(chainage_m + kHalfSpan_m) - railFrame(chainage_m - kHalfSpan_m)) /

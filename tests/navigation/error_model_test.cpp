@@ -56,21 +56,24 @@ RailMeasurements measureOnRail(const TrackMap& map, const EarthNavState& state) 
 
 TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements) {
   // GIVEN a surveyed map of a 100 m radius curve on a 2 % climb, vertices every metre, and a
-  // navigation state hanging 1.5 m below the rail mid-way between two vertices
+  // navigation state hanging 1.5 m below the rail a quarter of the way along a chord, where
+  // the chord's frame (the offsets') and the rail's (the velocity's) differ by 2.5 mrad
   simulation::TrackGeometryConfig config;
   config.initial_heading_rad = 0.7;
   config.segments = {{50, 0, 0.01, 0, 0.02}, {150, 0.01, 0.01, 0.02, 0.02}};
   const simulation::TrackGeometry geometry(config);
   const TrackMap map = TrackMap::build(simulation::surveyTrack(geometry), {}).value();
-  const double chainage = 120.5;
-  const Eigen::Matrix3d rail = map.railFrame(chainage);
   EarthNavState truth = movingState();
-  truth.position = map.position(chainage, 0.05, -1.5);
+  truth.position = map.position(120.25, 0.05, -1.5);
+  // the frames at the chainage the state projects onto, as the fusion takes them
+  const double chainage = map.project(truth.position).chainage_m;
+  const Eigen::Matrix3d rail = map.railFrame(chainage);
+  const Eigen::Matrix3d chord = map.chordFrame(chainage);
   truth.v_n = 2.0 * rail.col(0) + 0.01 * rail.col(1);
-  const MeasurementJacobian<1> along = alongTrackJacobian(rail.col(0));
-  const MeasurementJacobian<2> offsets = trackConstraintJacobian(rail.col(1), rail.col(2));
+  const MeasurementJacobian<1> along = alongTrackJacobian(chord.col(0));
+  const MeasurementJacobian<2> offsets = trackConstraintJacobian(chord.col(1), chord.col(2));
   const MeasurementJacobian<2> velocity =
-      railVelocityJacobian(rail, map.railFramePerMetre(chainage), truth.v_n);
+      railVelocityJacobian(rail, map.railFramePerMetre(chainage), chord.col(0), truth.v_n);
   for (int i = 0; i < kSize; ++i) {
     // WHEN each error component is laid on the state by central differences
     const double eps = i < kVelocity ? 1e-6 : (i < kPosition ? 1e-3 : 1e-2);
@@ -83,7 +86,7 @@ TEST(ErrorModel, RailJacobiansMatchNumericalDifferentiationOfTheRealMeasurements
     // THEN the Jacobians' columns match: to 1e-4, the turn of the local level between the
     // map's origin and the state, 100 m away (1.6e-5 rad), and rounding of the projection; the
     // velocity's position columns, the rail frame's turn along the curve (2 m/s times
-    // 0.01 /m), to 1e-5
+    // 0.01 /m), to 1e-5, half a thousandth of them
     const bool position = i >= kPosition && i < kPosition + 3;
     EXPECT_NEAR(d_offsets(0), along(0, i), 1e-4) << "chainage, column " << i;
     EXPECT_NEAR((d_offsets.tail<2>() - offsets.col(i)).norm(), 0.0, 1e-4) << "offsets, " << i;
@@ -103,6 +106,8 @@ TEST(ErrorModel, TheOffsetsMissWhatACurveMakesOfAnErrorAlongIt) {
   std::mt19937_64 random(7);
   std::normal_distribution<double> along(0.0, kSigma_m);
   // WHEN the linear model reads each one's error dp = r(s + ds) - r(s) across the rail there
+  // (dp in the local level at s; the map's frame is that of its first vertex, 200 m back,
+  // 3e-5 rad away)
   double sum_of_squares = 0.0;
   constexpr int kDraws = 20000;
   const double s = 200.0;
@@ -112,9 +117,13 @@ TEST(ErrorModel, TheOffsetsMissWhatACurveMakesOfAnErrorAlongIt) {
     const double across = rail.col(1).dot(here.enu(map.position(s + along(random))));
     sum_of_squares += across * across;
   }
-  // THEN its mean square is the allowance's, to the draws' spread (sqrt(96 / 9 / n), 2.3 %)
-  const double allowance = curveOffsetMeanSquare_m2(map.curvature_per_m(s), kSigma_m * kSigma_m);
-  EXPECT_NEAR(sum_of_squares / kDraws / allowance, 1.0, 0.07);
+  // THEN its mean square is the allowance's across, to three times the draws' spread
+  // (sqrt(96 / 9 / n), 2.3 %); the chords' own sagitta (1.25 mm on 1 m chords) adds about
+  // 3 % to the draws' mean square
+  const Eigen::Matrix2d allowance =
+      curveOffsetsMeanSquare_m2(Eigen::Vector2d(map.curvature_per_m(s), 0.0), kSigma_m * kSigma_m);
+  EXPECT_NEAR(sum_of_squares / kDraws / allowance(0, 0), 1.0, 0.07);
+  EXPECT_EQ(allowance(1, 1), 0.0);
 }
 
 TEST(ErrorModel, TransitionMatchesTheStrapdownOnAVibratingCurvedRun) {

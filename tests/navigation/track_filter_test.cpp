@@ -77,9 +77,11 @@ double runOnce(std::uint64_t seed) {
     const Eigen::Vector2d across =
         Eigen::Vector2d(error(kVelocity + 1), error(kVelocity + 2)) +
         Eigen::Vector2d(draw(kNonHolonomicSigma_mps), draw(kNonHolonomicSigma_mps));
-    filter.update<2>(
-        across, railVelocityJacobian(Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Zero(), nav.v_n),
-        Eigen::Matrix2d::Identity() * kNonHolonomicSigma_mps * kNonHolonomicSigma_mps, 13.82);
+    filter.update<2>(across,
+                     railVelocityJacobian(Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Zero(),
+                                          Eigen::Vector3d::UnitX(), nav.v_n),
+                     Eigen::Matrix2d::Identity() * kNonHolonomicSigma_mps * kNonHolonomicSigma_mps,
+                     13.82);
     if (nav.t_ns % 5'000'000'000 == 0) {
       const Eigen::Matrix<double, 1, 1> fix(error(kPosition) + draw(kFixSigma_m));
       filter.update<1>(fix, alongTrackJacobian(Eigen::Vector3d::UnitX()),

@@ -46,14 +46,18 @@ MeasurementJacobian<2> trackConstraintJacobian(const Eigen::Vector3d& left_n,
                                                const Eigen::Vector3d& up_n);
 /// No motion across the rail: the velocity's components along its left and up, at the rail
 /// frame (along, left, up) of the navigation's chainage. That frame turns along the rail by
-/// `rail_per_m` (its derivative in chainage), so an error along the rail shows across it too.
+/// `rail_per_m` (its derivative in chainage), and an error dp moves the chainage by
+/// `chord_n`' dp (the surveyed chord the position projects onto), so an error along the rail
+/// shows across it too.
 MeasurementJacobian<2> railVelocityJacobian(const Eigen::Matrix3d& rail,
                                             const Eigen::Matrix3d& rail_per_m,
+                                            const Eigen::Vector3d& chord_n,
                                             const Eigen::Vector3d& v_n);
-/// What the linear offsets miss in a curve of curvature k: the rail point of a solution off by
-/// ds along it lies k ds^2 / 2 across the tangent there. Its mean square for ds of variance
-/// s^2, 3 k^2 s^4 / 4, m^2.
-double curveOffsetMeanSquare_m2(double curvature_per_m, double along_variance_m2);
+/// What the linear offsets miss in a curve of curvature k (across, up): the rail point of a
+/// solution off by ds along it lies k ds^2 / 2 off the tangent there. Its mean square for ds
+/// of variance s^2, 3 s^4 k k' / 4, m^2: across and up go together, both of ds^2.
+Eigen::Matrix2d curveOffsetsMeanSquare_m2(const Eigen::Vector2d& curvature_per_m,
+                                          double along_variance_m2);
 /// Standing still: the velocity itself.
 MeasurementJacobian<3> zeroVelocityJacobian();
 

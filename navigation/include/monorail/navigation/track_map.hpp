@@ -55,12 +55,16 @@ class TrackMap {
   /// The point of the rail at a chainage, or a point offset from it across (left positive)
   /// and perpendicular to the rail (up positive).
   Geodetic position(double chainage_m, double left_m = 0.0, double up_m = 0.0) const;
-  /// The rail's frame at a chainage, columns along, left and up, in the local ENU frame of the
-  /// first vertex; the offsets of `project` are taken along its left and up.
+  /// The rail's frame at a chainage, columns along (`tangent`), left and up, in the local ENU
+  /// frame of the first vertex.
   Eigen::Matrix3d railFrame(double chainage_m) const;
-  /// How the rail frame turns along the rail: its derivative in chainage, 1/m, over the chords
-  /// 2 m either side (the map's curvature and change of grade).
+  /// How the rail frame turns along the rail: its derivative in chainage, 1/m, taken over 2 m
+  /// either side, two chords of a survey with a point every metre, so that it is the
+  /// survey's curvature and change of grade and not its rounding.
   Eigen::Matrix3d railFramePerMetre(double chainage_m) const;
+  /// The frame of the chord a chainage lies on: the offsets of `project` are taken along its
+  /// left and up, so a move along the chord leaves them as they are.
+  Eigen::Matrix3d chordFrame(double chainage_m) const;
 
   double startChainage_m() const { return vertices_.front().chainage_m; }
   double endChainage_m() const { return vertices_.back().chainage_m; }

@@ -55,10 +55,11 @@ struct TrackNavigatorConfig {
 
   // The rail's constraints. The cab sways and heaves on its suspension and the rail lies off
   // its surveyed line by its irregularity, so these are the spread of both, as measured on the
-  // default scenario and the family's members at cruise (vertical roughness level 6, lateral
-  // 3, 2 m/s): cross-track 3.2 cm, vertical 6.9 cm, velocity across 7.7 to 8.2 cm/s and
-  // vertical 17 cm/s; the offsets stay correlated over seconds, hence the interval. Across,
-  // 5 cm/s left a tactical MEMS unit's filter sure of velocities its swaying cab did not have
+  // default scenario and the family's members at cruise (2 m/s, lateral roughness level 3):
+  // cross-track 3.2 cm, velocity across 7.7 to 8.2 cm/s, and at vertical roughness level 6
+  // vertical 6.9 cm and 17 cm/s (at level 7, `rough-rail`, 13.8 cm and 35 cm/s: over these);
+  // the offsets stay correlated over seconds, hence the interval. Across, 5 cm/s left a
+  // tactical MEMS unit's filter sure the cab did not move across while it swayed at 8 cm/s
   // (decision 0035).
   double cross_track_sigma_m = 0.03;
   double vertical_sigma_m = 0.1;
