@@ -13,6 +13,10 @@ namespace monorail::navigation {
 namespace {
 /// Below this read spacing the edges are no sharper: the zone's own edge is not a knife's.
 constexpr double kMinimumSpacing_m = 0.02;
+/// Before a burst's own rounds say how often the reader misses, it is taken to miss a quarter
+/// of them (the family's readers miss 5 to 30 %), as much as 20 rounds would say.
+constexpr double kPriorRounds = 20.0;
+constexpr double kPriorMissedRounds = 5.0;
 }  // namespace
 
 Result<Success> validate(const RfidPassConfig& c) {
@@ -128,6 +132,45 @@ double RfidPassDetector::readSpacing(const std::vector<Sample>& samples) {
   return *middle;
 }
 
+double RfidPassDetector::missProbability(const std::vector<Sample>& samples, double spacing) {
+  // A step of k spacings between reads is k rounds, k - 1 of them missed.
+  double rounds = kPriorRounds;
+  double missed = kPriorMissedRounds;
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const double step = samples[i].chainage_m - samples[i - 1].chainage_m;
+    const double k = std::max(1.0, std::round(step / spacing));
+    rounds += k;
+    missed += k - 1.0;
+  }
+  return missed / rounds;
+}
+
+double RfidPassDetector::edgesVariance(double shortfall_m, double spacing_m,
+                                       double miss_probability) {
+  // The first read comes a phase a1 in [0, s) inside the zone, the last a2 inside the other
+  // edge, and K rounds missed at the edges shorten the burst by K s more: the shortfall is
+  // g = a1 + a2 + K s, the middle is off by (a1 - a2) / 2 plus half the split of the K misses.
+  // Given a1 + a2, (a1 - a2) / 2 is uniform over min(a1 + a2, 2 s - (a1 + a2)) whatever the
+  // rounds' jitter. Writing g = n s + r, either K = n (phase sum r, density r / s^2) or
+  // K = n - 1 (phase sum s + r, density (s - r) / s^2); K misses at two edges have probability
+  // (K + 1) q^K (1 - q)^2, and each of their K + 1 splits is alike, variance ((K + 1)^2 - 1)
+  // s^2 / 12.
+  const double s = std::max(spacing_m, kMinimumSpacing_m);
+  const double g = std::max(shortfall_m, 0.0);
+  const double n = std::floor(g / s);
+  const double r = g - n * s;
+  const auto variance = [s](double phase_width, double misses) {
+    const double width = std::max(phase_width, kMinimumSpacing_m);
+    return (width * width + ((misses + 1.0) * (misses + 1.0) - 1.0) * s * s) / 12.0;
+  };
+  const double with_n = variance(r, n);
+  if (n < 1.0) return with_n;
+  const double with_fewer = variance(s - r, n - 1.0);
+  // The hypotheses' odds, K = n against K = n - 1.
+  const double odds = r * miss_probability * (n + 1.0) / ((s - r) * n);
+  return (odds * with_n + with_fewer) / (odds + 1.0);
+}
+
 RfidFix RfidPassDetector::fixOf(const SurveyedTag& tag, const Burst& burst) const {
   const std::vector<Sample>& samples = burst.samples;
   RfidFix fix;
@@ -136,16 +179,13 @@ RfidFix RfidPassDetector::fixOf(const SurveyedTag& tag, const Burst& burst) cons
   fix.imu_chainage_m = tag.chainage_m - config_.antenna_offset_m;
   const double first = samples.front().chainage_m;
   const double last = samples.back().chainage_m;
-  // Edges: the first read comes up to one read spacing s inside the zone, uniformly, and the
-  // last as far inside the other edge; at a steady speed over the burst the two offsets are
-  // one phase, so their middle is off by that phase less half a spacing (variance s^2/12).
-  // Rounds missed at the edges shorten the burst against the zone, by K spacings in all. Misses
-  // are independent, so the K rounds are split between the two edges in each way alike, and
-  // the middle is off by half the difference: with the phase, variance (K + 1)^2 s^2 / 12.
+  // Edges: the middle of the first and last reads, its variance from how far the burst falls
+  // short of the zone.
   const double spacing = readSpacing(samples);
   const double edges = 0.5 * (first + last);
-  const double missing_m = std::max(0.0, config_.read_zone_m - spacing - (last - first));
-  const double edges_sigma = (std::max(spacing, kMinimumSpacing_m) + missing_m) / std::sqrt(12.0);
+  const double edges_sigma =
+      std::sqrt(edgesVariance(config_.read_zone_m - (last - first), spacing,
+                              missProbability(samples, std::max(spacing, kMinimumSpacing_m))));
   double abreast = edges;
   double timing_sigma = edges_sigma;
   if (fix.reads >= config_.min_reads_for_peak && last - first > 0.05) {

@@ -285,17 +285,13 @@ double TrackFusion::railSpeedShare(const TrackProjection& projection) const {
   // In a curve a point off the rail's centre line goes round on its own radius: the IMU
   // hanging below the rail and swung out by the cab goes faster than the drive on the outside
   // of a curve, slower on the inside (a 6 cm swing in a 100 m curve: 0.06 %, 3.5 cm over the
-  // curve, decision 0020). The vertical curvature is the change of the rail's pitch over 4 m
-  // of chainage. A share far from 1 would be an IMU metres off a curve tighter than any rail's:
-  // it is bounded, so that a solution off its rail cannot turn the comparison over.
-  constexpr double kHalfSpan_m = 2.0;
+  // curve, decision 0020); a change of grade likewise. A share far from 1 would be an IMU
+  // metres off a curve tighter than any rail's: it is bounded, so that a solution off its rail
+  // cannot turn the comparison over.
   constexpr double kMostShare = 0.5;
-  const double s = projection.chainage_m;
-  const double vertical_curvature =
-      (std::atan(map_.grade(s + kHalfSpan_m)) - std::atan(map_.grade(s - kHalfSpan_m))) /
-      (2.0 * kHalfSpan_m);
-  const double share = 1.0 - map_.curvature_per_m(s) * projection.cross_track_m -
-                       vertical_curvature * projection.vertical_m;
+  const Eigen::Vector2d curvature = map_.curvature_per_m(projection.chainage_m);
+  const double share =
+      1.0 - curvature.dot(Eigen::Vector2d(projection.cross_track_m, projection.vertical_m));
   return std::clamp(share, 1.0 - kMostShare, 1.0 + kMostShare);
 }
 
@@ -409,8 +405,7 @@ Eigen::Matrix2d TrackFusion::offsetNoise(const Eigen::Matrix3d& rail,
   const Eigen::Vector3d tangent = rail.col(0);
   const double along_variance =
       tangent.dot(filter_->covariance().block<3, 3>(kPosition, kPosition) * tangent);
-  const Eigen::Vector2d curvature(rail.col(1).dot(rail_per_m.col(0)),
-                                  rail.col(2).dot(rail_per_m.col(0)));
+  const Eigen::Vector2d curvature = curvatureOf(rail, rail_per_m);
   const Eigen::Vector2d sigmas(config_.cross_track_sigma_m, config_.vertical_sigma_m);
   return Eigen::Matrix2d(sigmas.array().square().matrix().asDiagonal()) +
          curveOffsetsMeanSquare_m2(curvature, along_variance);

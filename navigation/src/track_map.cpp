@@ -184,8 +184,7 @@ TrackProjection TrackMap::projectWithin(const Eigen::Vector3d& p, double bound_m
       }
     }
   }
-  const Eigen::Matrix3d rail =
-      railFrameOf((points_enu_[best_k + 1] - points_enu_[best_k]).normalized());
+  const Eigen::Matrix3d rail = railFrameOf(chordDirection(best_k));
   TrackProjection projection;
   projection.chainage_m =
       vertices_[best_k].chainage_m +
@@ -201,19 +200,20 @@ Eigen::Vector3d TrackMap::tangent(double chainage_m) const {
   // chords of a 100 m curve, 1 cm/s across at 2 m/s, the same at every constraint when the
   // crane covers whole chords between them). The tangent turns linearly between middles.
   const std::size_t k = segmentAt(chainage_m);
-  const auto chord = [&](std::size_t i) {
-    return (points_enu_[i + 1] - points_enu_[i]).normalized().eval();
-  };
   const auto middle = [&](std::size_t i) {
     return 0.5 * (vertices_[i].chainage_m + vertices_[i + 1].chainage_m);
   };
   const std::size_t last = points_enu_.size() - 2;
   const std::size_t first = chainage_m < middle(k) ? (k == 0 ? 0 : k - 1) : k;
   const std::size_t second = std::min(first + 1, last);
-  if (first == second) return chord(first);
+  if (first == second) return chordDirection(first);
   const double weight =
       std::clamp((chainage_m - middle(first)) / (middle(second) - middle(first)), 0.0, 1.0);
-  return ((1.0 - weight) * chord(first) + weight * chord(second)).normalized();
+  return ((1.0 - weight) * chordDirection(first) + weight * chordDirection(second)).normalized();
+}
+
+Eigen::Vector3d TrackMap::chordDirection(std::size_t k) const {
+  return (points_enu_[k + 1] - points_enu_[k]).normalized();
 }
 
 double TrackMap::yaw_rad(double chainage_m) const {
@@ -226,21 +226,12 @@ double TrackMap::grade(double chainage_m) const {
   return t.z() / t.head<2>().norm();
 }
 
-double TrackMap::segmentHeading(std::size_t k) const {
-  const Eigen::Vector3d chord = points_enu_[k + 1] - points_enu_[k];
-  return std::atan2(chord.y(), chord.x());
+Eigen::Vector2d TrackMap::curvature_per_m(double chainage_m) const {
+  return curvatureOf(railFrame(chainage_m), railFramePerMetre(chainage_m));
 }
 
-double TrackMap::curvature_per_m(double chainage_m) const {
-  // The turn between neighbouring chords over the distance between their midpoints.
-  const std::size_t k = segmentAt(chainage_m);
-  const std::size_t before = k == 0 ? 0 : k - 1;
-  const std::size_t after = std::min(k + 1, points_enu_.size() - 2);
-  if (before == after) return 0.0;
-  const double turn = wrappedAngle(segmentHeading(after) - segmentHeading(before));
-  const double span = 0.5 * (vertices_[after + 1].chainage_m + vertices_[after].chainage_m) -
-                      0.5 * (vertices_[before + 1].chainage_m + vertices_[before].chainage_m);
-  return turn / span;
+Eigen::Vector2d curvatureOf(const Eigen::Matrix3d& rail, const Eigen::Matrix3d& rail_per_m) {
+  return {rail.col(1).dot(rail_per_m.col(0)), rail.col(2).dot(rail_per_m.col(0))};
 }
 
 Eigen::Matrix3d TrackMap::railFrame(double chainage_m) const {
@@ -248,14 +239,20 @@ Eigen::Matrix3d TrackMap::railFrame(double chainage_m) const {
 }
 
 Eigen::Matrix3d TrackMap::chordFrame(double chainage_m) const {
-  const std::size_t k = segmentAt(chainage_m);
-  return railFrameOf((points_enu_[k + 1] - points_enu_[k]).normalized());
+  return railFrameOf(chordDirection(segmentAt(chainage_m)));
 }
 
 Eigen::Matrix3d TrackMap::railFramePerMetre(double chainage_m) const {
+  // Between the end chords' middles only: beyond them the tangent stays the end chord's, and
+  // a span that reached past one would halve the turn near an end.
   constexpr double kHalfSpan_m = 2.0;
-  return (railFrame(chainage_m + kHalfSpan_m) - railFrame(chainage_m - kHalfSpan_m)) /
-         (2.0 * kHalfSpan_m);
+  const std::size_t n = vertices_.size();
+  const double first_middle = 0.5 * (vertices_[0].chainage_m + vertices_[1].chainage_m);
+  const double last_middle = 0.5 * (vertices_[n - 2].chainage_m + vertices_[n - 1].chainage_m);
+  const double behind = std::clamp(chainage_m - kHalfSpan_m, first_middle, last_middle);
+  const double ahead = std::clamp(chainage_m + kHalfSpan_m, first_middle, last_middle);
+  if (ahead <= behind) return Eigen::Matrix3d::Zero();
+  return (railFrame(ahead) - railFrame(behind)) / (ahead - behind);
 }
 
 Geodetic TrackMap::position(double chainage_m, double left_m, double up_m) const {

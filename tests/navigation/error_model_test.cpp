@@ -121,9 +121,10 @@ TEST(ErrorModel, TheOffsetsMissWhatACurveMakesOfAnErrorAlongIt) {
   // (sqrt(96 / 9 / n), 2.3 %); the chords' own sagitta (1.25 mm on 1 m chords) adds about
   // 3 % to the draws' mean square
   const Eigen::Matrix2d allowance =
-      curveOffsetsMeanSquare_m2(Eigen::Vector2d(map.curvature_per_m(s), 0.0), kSigma_m * kSigma_m);
+      curveOffsetsMeanSquare_m2(map.curvature_per_m(s), kSigma_m * kSigma_m);
   EXPECT_NEAR(sum_of_squares / kDraws / allowance(0, 0), 1.0, 0.07);
-  EXPECT_EQ(allowance(1, 1), 0.0);
+  // ... and nothing up on a level curve but the Earth's curve in the map's frame (1.6e-7 1/m)
+  EXPECT_LT(allowance(1, 1), 1e-12);
 }
 
 TEST(ErrorModel, TransitionMatchesTheStrapdownOnAVibratingCurvedRun) {

@@ -26,8 +26,12 @@ struct PassRun {
   int tags_passed = 0;
 };
 
-/// The crane at 2 m/s past tags every 50 m, the navigation perfect, the simulator's reader.
-PassRun drive(const simulation::ReaderConfig& reader_config, int extra_unknown_reads = 0) {
+/// A straight 2100 m rail with exactly surveyed tags from 50 m on, `spacing_m` apart.
+struct TaggedRail {
+  std::vector<simulation::Tag> tags;
+  TrackMap map;
+};
+TaggedRail taggedRail(double spacing_m) {
   simulation::TrackGeometryConfig geometry_config;
   geometry_config.segments = {{2100.0, 0.0, 0.0, 0.0, 0.0}};
   const simulation::TrackGeometry geometry(geometry_config);
@@ -36,13 +40,19 @@ PassRun drive(const simulation::ReaderConfig& reader_config, int extra_unknown_r
     vertices.push_back({s, geometry.geodetic(geometry.position_a(s))});
   simulation::TagLayoutConfig layout;
   layout.first_tag_m = 50.0;
-  layout.spacing_m = kTagSpacing_m;
+  layout.spacing_m = spacing_m;
   layout.survey_sigma_m = 0.0;  // the survey is exact here: the fix's own error is measured
-  const std::vector<simulation::Tag> tags = simulation::layTags(layout, 2050.0, 1);
+  std::vector<simulation::Tag> tags = simulation::layTags(layout, 2050.0, 1);
   std::vector<SurveyedTag> surveyed;
   for (const simulation::Tag& tag : tags)
     surveyed.push_back({tag.epc, tag.surveyed_chainage_m, 1e-6});
-  const TrackMap map = std::move(TrackMap::build(vertices, surveyed)).value();
+  TrackMap map = std::move(TrackMap::build(vertices, surveyed)).value();
+  return {std::move(tags), std::move(map)};
+}
+
+/// The crane at 2 m/s past tags every 50 m, the navigation perfect, the simulator's reader.
+PassRun drive(const simulation::ReaderConfig& reader_config, int extra_unknown_reads = 0) {
+  const auto [tags, map] = taggedRail(kTagSpacing_m);
   simulation::RfidReaderModel reader(reader_config, tags, 5);
   RfidPassDetector detector(map, RfidPassConfig{});
   PassRun run;
@@ -104,6 +114,50 @@ TEST(RfidPassDetector, FixesLandOnTheTagWithAnHonestSigma) {
   for (const RfidFix& fix : run.fixes) {
     EXPECT_LT(std::abs(fix.navigation_chainage_m - fix.imu_chainage_m), 0.25) << fix.epc;
   }
+}
+
+TEST(RfidPassDetector, TheEdgesAloneAreAsSureAsTheirBurstsShortfallSays) {
+  // GIVEN the simulator's reader with rounds 1 +- 20 % of their period long, a 0.8 m zone (16
+  // reads at 2 m/s) and 10 % missed reads, past 410 tags 5 m apart, and fixes from the edges
+  // alone (no RSSI peak)
+  simulation::ReaderConfig reader_config;
+  reader_config.read_zone_m = 0.8;
+  const auto [tags, map] = taggedRail(5.0173);
+  simulation::RfidReaderModel reader(reader_config, tags, 7);
+  RfidPassConfig pass_config;
+  pass_config.read_zone_m = 0.8;
+  pass_config.min_reads_for_peak = 1000;
+  RfidPassDetector detector(map, pass_config);
+  std::vector<RfidRead> reads;
+  for (std::int64_t t_ns = reader.nextRound_ns(); t_ns < 1040'000'000'000;
+       t_ns = reader.nextRound_ns()) {
+    const double s = 10.0 + kSpeed_mps * static_cast<double>(t_ns) * 1e-9;
+    reads.clear();
+    reader.round(t_ns, s, reads);
+    for (const RfidRead& read : reads)
+      detector.addRead(read, 10.0 + kSpeed_mps * static_cast<double>(read.t_ns) * 1e-9);
+    detector.advance(t_ns, s);
+  }
+  const std::vector<RfidFix> fixes = detector.takeFixes();
+  ASSERT_GT(fixes.size(), 350u);
+  double nees = 0.0;
+  int inside = 0;
+  for (const RfidFix& fix : fixes) {
+    const double normalised = (fix.navigation_chainage_m - fix.imu_chainage_m) / fix.sigma_m;
+    nees += normalised * normalised;
+    if (std::abs(normalised) < 1.96) ++inside;
+  }
+  const double n = static_cast<double>(fixes.size());
+  std::printf("edges alone: %zu fixes, nees %.3f, 95 %% interval holds %.3f\n", fixes.size(),
+              nees / n, inside / n);
+  // THEN their normalised squared errors average near 1 and their 95 % intervals hold the tag
+  // at 93 to 99.5 % of the fixes (the spread of a mean over 400 uniform-like errors is under
+  // 0.1; measured 0.89 and 0.977; the variance of decision 0014, from the shortfall less a
+  // spacing, gave 0.53 and every fix inside)
+  EXPECT_GT(nees / n, 0.8);
+  EXPECT_LT(nees / n, 1.2);
+  EXPECT_GT(inside / n, 0.93);
+  EXPECT_LT(inside / n, 0.995);
 }
 
 TEST(RfidPassDetector, ReportsEveryTagPassedUnreadAndEveryUnknownBurst) {

@@ -116,8 +116,10 @@ TEST(TrackMap, KnowsTheRailsGradeAndCurvature) {
   const simulation::TrackGeometry geometry(curveAndClimb());
   const TrackMap map = surveyOf(geometry);
   EXPECT_NEAR(map.grade(200.0), 0.02, 1e-6);
-  EXPECT_NEAR(map.curvature_per_m(200.0), 0.01, 1e-4);
-  EXPECT_NEAR(map.curvature_per_m(50.0), 0.005, 1e-4);  // half way through the transition
+  EXPECT_NEAR(map.curvature_per_m(200.0).x(), 0.01, 1e-4);
+  EXPECT_NEAR(map.curvature_per_m(50.0).x(), 0.005, 1e-4);  // half way through the transition
+  EXPECT_NEAR(map.curvature_per_m(200.0).y(), 0.0, 1e-6);   // a steady climb does not bend up
+  EXPECT_NEAR(map.curvature_per_m(50.0).y(), 0.02 / 100.0, 1e-5);  // from level to 2 % in 100 m
   const Eigen::Vector3d p = LocalFrame(map.position(0.0)).enu(map.position(120.0));
   EXPECT_NEAR(p.norm(), (geometry.position_a(120.0) - geometry.position_a(0.0)).norm(), 1e-3);
 }
@@ -133,6 +135,23 @@ TEST(TrackMap, ItsTangentTurnsWithTheRailBetweenTheSurveyedPoints) {
     const double turned = std::acos(map.tangent(s).dot(map.tangent(s + 0.25)));
     EXPECT_NEAR(turned, 0.01 * 0.25, 1e-5) << "at " << s << " m";
   }
+}
+
+TEST(TrackMap, AtItsEndsTheRailTurnsAsItsEndChordsSay) {
+  // GIVEN the survey of 60 m of a 100 m radius curve, a point every metre
+  simulation::TrackGeometryConfig config;
+  config.segments = {{60, 0.01, 0.01, 0, 0}};
+  const TrackMap map = surveyOf(simulation::TrackGeometry(config));
+  // THEN within 2 m of either end the frame turns by the curvature, as in the middle (a span
+  // reaching past an end read half of it there) ...
+  for (const double s : {0.0, 0.3, 1.0, 30.0, 59.2, 60.0}) {
+    EXPECT_NEAR(map.curvature_per_m(s).x(), 0.01, 1e-4) << "at " << s << " m";
+  }
+  // ... and beyond the end chords' middles the tangent is the end chord's, beyond the ends too
+  EXPECT_NEAR(map.tangent(-1.0).dot(map.tangent(0.5)), 1.0, 1e-12);
+  EXPECT_NEAR(map.tangent(61.0).dot(map.tangent(59.5)), 1.0, 1e-12);
+  EXPECT_LT(map.tangent(0.5).dot(map.tangent(59.5)), std::cos(0.5));
+  EXPECT_EQ(map.railFramePerMetre(70.0), Eigen::Matrix3d::Zero());
 }
 
 TEST(TrackMap, FindsTagsByEpcAndKnowsUnknownOnes) {

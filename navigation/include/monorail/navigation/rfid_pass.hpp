@@ -113,6 +113,11 @@ class RfidPassDetector {
   static std::optional<Estimate> rssiPeak(const std::vector<Sample>& samples, double middle);
   /// The chainage between consecutive reads of a burst, 0 with a single read.
   static double readSpacing(const std::vector<Sample>& samples);
+  /// The share of its rounds the reader missed inside the burst, drawn towards a prior.
+  static double missProbability(const std::vector<Sample>& samples, double spacing);
+  /// The variance of the middle of the first and last reads, for a burst `shortfall_m` shorter
+  /// than the read zone with reads every `spacing_m`, each round missed with `miss_probability`.
+  static double edgesVariance(double shortfall_m, double spacing_m, double miss_probability);
   RfidFix fixOf(const SurveyedTag& tag, const Burst& burst) const;
 
   const TrackMap& map_;

@@ -46,12 +46,12 @@ class TrackMap {
   TrackProjection project(const Geodetic& position, double near_chainage_m) const;
   /// Unit tangent of the rail (direction of increasing chainage) in the local ENU frame of the
   /// first vertex, turning linearly from one chord's middle to the next; grade (rise over
-  /// run); horizontal curvature (left positive), 1/m.
+  /// run); curvature towards the rail's left and up, 1/m (`curvatureOf`).
   Eigen::Vector3d tangent(double chainage_m) const;
   /// The tangent's yaw, counter-clockwise from East in the same frame.
   double yaw_rad(double chainage_m) const;
   double grade(double chainage_m) const;
-  double curvature_per_m(double chainage_m) const;
+  Eigen::Vector2d curvature_per_m(double chainage_m) const;
   /// The point of the rail at a chainage, or a point offset from it across (left positive)
   /// and perpendicular to the rail (up positive).
   Geodetic position(double chainage_m, double left_m = 0.0, double up_m = 0.0) const;
@@ -59,8 +59,9 @@ class TrackMap {
   /// frame of the first vertex.
   Eigen::Matrix3d railFrame(double chainage_m) const;
   /// How the rail frame turns along the rail: its derivative in chainage, 1/m, taken over 2 m
-  /// either side, two chords of a survey with a point every metre, so that it is the
-  /// survey's curvature and change of grade and not its rounding.
+  /// either side (between the end chords' middles, where the tangent turns), two chords of a
+  /// survey with a point every metre, so that it is the survey's curvature and change of grade
+  /// and not its rounding.
   Eigen::Matrix3d railFramePerMetre(double chainage_m) const;
   /// The frame of the chord a chainage lies on: the offsets of `project` are taken along its
   /// left and up, so a move along the chord leaves them as they are.
@@ -75,8 +76,8 @@ class TrackMap {
  private:
   TrackMap(std::vector<TrackVertex> vertices, std::vector<SurveyedTag> tags);
   std::size_t segmentAt(double chainage_m) const;
-  /// Heading of segment k in the horizontal plane, CCW from East.
-  double segmentHeading(std::size_t k) const;
+  /// The unit direction of segment k's chord, in the local ENU frame of the first vertex.
+  Eigen::Vector3d chordDirection(std::size_t k) const;
   /// The nearest point of segment k to p: its fraction along the chord, and the offset to p.
   struct Nearest {
     double fraction = 0.0;
@@ -113,5 +114,9 @@ class TrackMap {
   std::vector<Eigen::Vector3d> group_centres_enu_;
   std::vector<double> group_radii_m_;
 };
+
+/// The rail's curvature towards its left and its up, 1/m, from its frame and how that turns
+/// per metre (`TrackMap::railFrame`, `TrackMap::railFramePerMetre`): the tangent's turn.
+Eigen::Vector2d curvatureOf(const Eigen::Matrix3d& rail, const Eigen::Matrix3d& rail_per_m);
 
 }  // namespace monorail::navigation
