@@ -155,7 +155,7 @@ double RfidPassDetector::edgesVariance(double shortfall_m, double spacing_m,
   // K = n - 1 (phase sum s + r, density (s - r) / s^2); K misses at two edges have probability
   // (K + 1) q^K (1 - q)^2, and each of their K + 1 splits is alike, variance ((K + 1)^2 - 1)
   // s^2 / 12.
-  const double s = std::max(spacing_m, kMinimumSpacing_m);
+  const double s = spacing_m;
   const double g = std::max(shortfall_m, 0.0);
   const double n = std::floor(g / s);
   const double r = g - n * s;
@@ -181,11 +181,10 @@ RfidFix RfidPassDetector::fixOf(const SurveyedTag& tag, const Burst& burst) cons
   const double last = samples.back().chainage_m;
   // Edges: the middle of the first and last reads, its variance from how far the burst falls
   // short of the zone.
-  const double spacing = readSpacing(samples);
+  const double spacing = std::max(readSpacing(samples), kMinimumSpacing_m);
   const double edges = 0.5 * (first + last);
-  const double edges_sigma =
-      std::sqrt(edgesVariance(config_.read_zone_m - (last - first), spacing,
-                              missProbability(samples, std::max(spacing, kMinimumSpacing_m))));
+  const double edges_sigma = std::sqrt(edgesVariance(config_.read_zone_m - (last - first), spacing,
+                                                     missProbability(samples, spacing)));
   double abreast = edges;
   double timing_sigma = edges_sigma;
   if (fix.reads >= config_.min_reads_for_peak && last - first > 0.05) {

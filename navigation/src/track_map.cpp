@@ -200,20 +200,22 @@ Eigen::Vector3d TrackMap::tangent(double chainage_m) const {
   // chords of a 100 m curve, 1 cm/s across at 2 m/s, the same at every constraint when the
   // crane covers whole chords between them). The tangent turns linearly between middles.
   const std::size_t k = segmentAt(chainage_m);
-  const auto middle = [&](std::size_t i) {
-    return 0.5 * (vertices_[i].chainage_m + vertices_[i + 1].chainage_m);
-  };
   const std::size_t last = points_enu_.size() - 2;
-  const std::size_t first = chainage_m < middle(k) ? (k == 0 ? 0 : k - 1) : k;
+  const std::size_t first = chainage_m < chordMiddle_m(k) ? (k == 0 ? 0 : k - 1) : k;
   const std::size_t second = std::min(first + 1, last);
   if (first == second) return chordDirection(first);
-  const double weight =
-      std::clamp((chainage_m - middle(first)) / (middle(second) - middle(first)), 0.0, 1.0);
+  const double weight = std::clamp(
+      (chainage_m - chordMiddle_m(first)) / (chordMiddle_m(second) - chordMiddle_m(first)), 0.0,
+      1.0);
   return ((1.0 - weight) * chordDirection(first) + weight * chordDirection(second)).normalized();
 }
 
 Eigen::Vector3d TrackMap::chordDirection(std::size_t k) const {
   return (points_enu_[k + 1] - points_enu_[k]).normalized();
+}
+
+double TrackMap::chordMiddle_m(std::size_t k) const {
+  return 0.5 * (vertices_[k].chainage_m + vertices_[k + 1].chainage_m);
 }
 
 double TrackMap::yaw_rad(double chainage_m) const {
@@ -246,9 +248,8 @@ Eigen::Matrix3d TrackMap::railFramePerMetre(double chainage_m) const {
   // Between the end chords' middles only: beyond them the tangent stays the end chord's, and
   // a span that reached past one would halve the turn near an end.
   constexpr double kHalfSpan_m = 2.0;
-  const std::size_t n = vertices_.size();
-  const double first_middle = 0.5 * (vertices_[0].chainage_m + vertices_[1].chainage_m);
-  const double last_middle = 0.5 * (vertices_[n - 2].chainage_m + vertices_[n - 1].chainage_m);
+  const double first_middle = chordMiddle_m(0);
+  const double last_middle = chordMiddle_m(vertices_.size() - 2);
   const double behind = std::clamp(chainage_m - kHalfSpan_m, first_middle, last_middle);
   const double ahead = std::clamp(chainage_m + kHalfSpan_m, first_middle, last_middle);
   if (ahead <= behind) return Eigen::Matrix3d::Zero();

@@ -116,7 +116,8 @@ class RfidPassDetector {
   /// The share of its rounds the reader missed inside the burst, drawn towards a prior.
   static double missProbability(const std::vector<Sample>& samples, double spacing);
   /// The variance of the middle of the first and last reads, for a burst `shortfall_m` shorter
-  /// than the read zone with reads every `spacing_m`, each round missed with `miss_probability`.
+  /// than the read zone with reads every `spacing_m` (at least the zone edge's sharpness),
+  /// each round missed with `miss_probability`.
   static double edgesVariance(double shortfall_m, double spacing_m, double miss_probability);
   RfidFix fixOf(const SurveyedTag& tag, const Burst& burst) const;
 

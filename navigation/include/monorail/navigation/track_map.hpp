@@ -78,6 +78,8 @@ class TrackMap {
   std::size_t segmentAt(double chainage_m) const;
   /// The unit direction of segment k's chord, in the local ENU frame of the first vertex.
   Eigen::Vector3d chordDirection(std::size_t k) const;
+  /// The chainage of the middle of segment k's chord, where the tangent is the chord's.
+  double chordMiddle_m(std::size_t k) const;
   /// The nearest point of segment k to p: its fraction along the chord, and the offset to p.
   struct Nearest {
     double fraction = 0.0;
